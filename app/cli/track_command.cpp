@@ -1,0 +1,34 @@
+#include <cstdio>
+#include <iostream>
+
+#include "cli/cli_common.h"
+#include "core/pipeline/pipeline.h"
+#include "core/sources/source_factory.h"
+
+namespace opensf::cli {
+
+void addCommandTrack(CLI::App& app) {
+  auto* cmd = app.add_subcommand("track", "Run the tracker on a source and print per-frame results");
+  auto input = std::make_shared<std::string>("synthetic:demo");
+  auto frames = std::make_shared<long long>(-1);
+  auto options = std::make_shared<ParamOptions>();
+  cmd->add_option("--input,-i", *input, "the source (default: synthetic:demo)");
+  cmd->add_option("--frames", *frames, "stop after this many frames (default: all)");
+  options->addTo(*cmd);
+  cmd->callback([input, frames, options] {
+    const ParamSet params = options->resolve();
+    const auto source = openSource(*input);
+    Pipeline pipeline(params, source->info().intrinsics);
+    Frame frame;
+    FrameResult result;
+    long long done = 0;
+    while ((*frames < 0 || done < *frames) && source->read(frame)) {
+      pipeline.process(frame, result);
+      std::printf("frame %6lld  t=%8.3f s  valid=%6d px  total=%.3f ms\n", static_cast<long long>(result.index),
+                  result.timestamp, result.valid_pixels, result.times.total_ms);
+      ++done;
+    }
+  });
+}
+
+}  // namespace opensf::cli

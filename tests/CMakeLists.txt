@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# Where the real frames live when ../shared is beside the clone; tests that
+# need them skip with a reason when it is absent.
+get_filename_component(OPENSF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_executable(opensf_tests
+  test_params.cpp
+  test_support.cpp
+)
+target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
+target_compile_definitions(opensf_tests PRIVATE
+  OPENSF_SHARED_DIR="${OPENSF_SHARED_DIR}"
+  OPENSF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(opensf_tests DISCOVERY_TIMEOUT 60)
+
+# The CLI end to end: exit codes and one-line errors.
+add_test(NAME cli.params_md_is_current
+  COMMAND ${CMAKE_COMMAND} -DOPENSF=$<TARGET_FILE:opensf> -DDOC=${PROJECT_SOURCE_DIR}/docs/parameters.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_params_doc.cmake)
+add_test(NAME cli.core_is_headless
+  COMMAND ${CMAKE_COMMAND} -DCORE=${PROJECT_SOURCE_DIR}/core -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_headless.cmake)

@@ -1,0 +1,10 @@
+# The core library must stay headless: no OpenGL, GLFW or ImGui anywhere in it.
+file(GLOB_RECURSE sources ${CORE}/*.h ${CORE}/*.cpp ${CORE}/CMakeLists.txt)
+foreach(file IN LISTS sources)
+  file(STRINGS ${file} hits REGEX "#include *[<\"](GL/|GLFW/|imgui|glad|epoxy)|glfw|imgui")
+  foreach(hit IN LISTS hits)
+    if(NOT hit MATCHES "must not|MATCHES|headless")
+      message(FATAL_ERROR "${file} uses the GUI stack: ${hit}")
+    endif()
+  endforeach()
+endforeach()

@@ -1,0 +1,39 @@
+#pragma once
+// Shared helpers for the tests: temporary folders, the real frames in
+// ../shared (skipped with a reason when absent), small synthetic depth images.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+namespace opensf::test {
+
+// A fresh empty folder under the system temp dir, removed by the destructor.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag = "opensf");
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// ../shared/data/real/<sub>, or empty when ../shared is not beside the clone.
+std::filesystem::path realDataDir(const std::string& sub);
+
+// A depth image (mm) with a constant background and a box of `box_mm` depth.
+cv::Mat1w boxDepth(int width, int height, std::uint16_t background_mm, cv::Rect box, std::uint16_t box_mm);
+
+}  // namespace opensf::test
+
+// Skips the current test when the real frames are not available.
+#define OPENSF_REQUIRE_REAL_DATA(dir, sub)                                                      \
+  const std::filesystem::path dir = ::opensf::test::realDataDir(sub);                           \
+  if (dir.empty())                                                                              \
+  GTEST_SKIP() << "needs ../shared/data/real/" << (sub)                                         \
+               << " beside the clone (the real Kinect frames); not present here"
