@@ -20,3 +20,11 @@ add_test(NAME cli.params_md_is_current
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_params_doc.cmake)
 add_test(NAME cli.core_is_headless
   COMMAND ${CMAKE_COMMAND} -DCORE=${PROJECT_SOURCE_DIR}/core -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_headless.cmake)
+
+# Google Benchmark micro-benchmarks (./dev bench); never run as tests.
+if(OPENSF_BUILD_BENCH)
+  add_executable(opensf_bench
+    bench/bench_io.cpp
+  )
+  target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
+endif()
