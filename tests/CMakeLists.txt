@@ -6,6 +6,10 @@ get_filename_component(OPENSF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOL
 
 add_executable(opensf_tests
   test_params.cpp
+  test_presets.cpp
+  test_intrinsics.cpp
+  test_recording.cpp
+  test_sources.cpp
   test_support.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
@@ -28,3 +32,4 @@ if(OPENSF_BUILD_BENCH)
   )
   target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
 endif()
+add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:opensf> ${OPENSF_SHARED_DIR})

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The opensf CLI end to end: exit status 0 on success, non-zero with exactly
+# one line on stderr on any error. Usage: cli_test.sh OPENSF SHARED_DIR
+set -u
+OPENSF=$1
+SHARED=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+failures=0 passed=0
+
+ok() { passed=$((passed + 1)); }
+bad() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_ok DESCRIPTION CMD...
+expect_ok() {
+  local what=$1; shift
+  if "$@" >"$TMP/out" 2>"$TMP/err"; then ok; else bad "$what: exit $? ($(cat "$TMP/err"))"; fi
+}
+# expect_error DESCRIPTION TEXT CMD...: non-zero exit, one stderr line containing TEXT
+expect_error() {
+  local what=$1 text=$2; shift 2
+  if "$@" >"$TMP/out" 2>"$TMP/err"; then bad "$what: succeeded"; return; fi
+  local lines
+  lines=$(grep -vc '^libpng' "$TMP/err")
+  if [ "$lines" -ne 1 ]; then bad "$what: $lines lines on stderr: $(cat "$TMP/err")"; return; fi
+  if ! grep -q -- "$text" "$TMP/err"; then bad "$what: stderr lacks '$text': $(cat "$TMP/err")"; return; fi
+  ok
+}
+
+expect_ok "params text" "$OPENSF" params
+grep -q "segmentation.threshold" "$TMP/out" || bad "params text lacks segmentation.threshold"
+expect_ok "params json" "$OPENSF" params --format json
+python3 -c "import json,sys; d=json.load(open('$TMP/out')); assert any(p['key']=='geodesic.max_z_dist' for p in d)" \
+  || bad "params json is not the registry"
+expect_ok "params md" "$OPENSF" params --format md
+
+expect_error "no subcommand" "subcommand" "$OPENSF"
+expect_error "unknown source" "does not exist" "$OPENSF" info /no/such/thing
+expect_error "bad --set key" "unknown parameter 'nope.x'" "$OPENSF" track --input /no/such --set nope.x=1
+expect_error "bad --set range" "segmentation.threshold" "$OPENSF" track --set segmentation.threshold=99
+expect_error "bad --set syntax" "key=value" "$OPENSF" track --set segmentation.threshold
+echo '{"params": {"tracking.lifespan": "x"}}' > "$TMP/bad.json"
+expect_error "bad preset" "tracking.lifespan" "$OPENSF" track --preset "$TMP/bad.json"
+expect_error "missing preset" "does not exist" "$OPENSF" track --preset "$TMP/none.json"
+
+# A folder of PNGs converts to a recording with the same frames.
+mkdir -p "$TMP/eight"
+printf '\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x10\0\0\0\x10\x08\0\0\0\0' > "$TMP/eight/a.png"
+expect_error "8-bit frame" "8-bit" "$OPENSF" info "$TMP/eight"
+if [ -d "$SHARED/data/real/skeltrack" ]; then
+  expect_ok "convert real frames" "$OPENSF" convert "$SHARED/data/real/skeltrack" --out "$TMP/rec"
+  expect_ok "info on the conversion" "$OPENSF" info "$TMP/rec" --format json
+  python3 -c "import json; d=json.load(open('$TMP/out')); assert d['frame_count']==6 and d['width']==640, d" \
+    || bad "converted recording is not 6 frames of 640x480"
+  expect_error "convert onto a recording" "not empty" "$OPENSF" convert "$SHARED/data/real/skeltrack" --out "$TMP/rec"
+  expect_ok "track real frames" "$OPENSF" track --input "$TMP/rec" --frames 3
+  [ "$(grep -c '^frame' "$TMP/out")" -eq 3 ] || bad "track --frames 3 printed $(grep -c '^frame' "$TMP/out") frames"
+else
+  echo "skipped the real-frame checks: $SHARED/data/real/skeltrack is not here"
+fi
+
+echo "$passed passed, $failures failed"
+[ "$failures" -eq 0 ]
