@@ -8,14 +8,19 @@ add_library(opensf_core STATIC
   camera/intrinsics.cpp
   io/depth_png.cpp
   io/recording.cpp
+  io/background_recorder.cpp
+  sources/frame_queue.cpp
+  sources/prefetcher.cpp
   sources/recording_source.cpp
+  sources/freenect_source.cpp
+  sources/openni_source.cpp
   sources/source_factory.cpp
   pipeline/pipeline.cpp
 )
 target_include_directories(opensf_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(opensf_core
   PUBLIC opensf::opencv opensf::eigen opensf::json
-  PRIVATE opensf_warnings)
+  PRIVATE opensf::openni2 opensf::freenect opensf_warnings)
 
 # The core must never depend on the GUI stack.
 get_target_property(_core_libs opensf_core LINK_LIBRARIES)

@@ -10,6 +10,7 @@ add_executable(opensf_tests
   test_intrinsics.cpp
   test_recording.cpp
   test_sources.cpp
+  test_prefetch_record.cpp
   test_support.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
@@ -33,3 +34,14 @@ if(OPENSF_BUILD_BENCH)
   target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
 endif()
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:opensf> ${OPENSF_SHARED_DIR})
+set_tests_properties(cli.end_to_end PROPERTIES TIMEOUT 120)
+
+# Device tests without a camera (OpenNI2's Dummy device, libfreenect's fakenect).
+add_executable(opensf_device_tests test_devices.cpp test_support.cpp)
+target_link_libraries(opensf_device_tests PRIVATE opensf_core opensf::openni2 opensf::freenect GTest::gtest_main
+  ${CMAKE_DL_LIBS} opensf_warnings)
+target_compile_definitions(opensf_device_tests PRIVATE OPENSF_SHARED_DIR="${OPENSF_SHARED_DIR}")
+pkg_get_variable(FREENECT_LIBDIR libfreenect libdir)
+add_test(NAME devices.openni COMMAND opensf_device_tests --gtest_filter=OpenNI*:Freenect.*:FreenectNoDevice.*)
+add_test(NAME devices.fakenect COMMAND opensf_device_tests --gtest_filter=Fakenect.*)
+set_tests_properties(devices.fakenect PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${FREENECT_LIBDIR}/fakenect")

@@ -55,9 +55,19 @@ if [ -d "$SHARED/data/real/skeltrack" ]; then
   expect_error "convert onto a recording" "not empty" "$OPENSF" convert "$SHARED/data/real/skeltrack" --out "$TMP/rec"
   expect_ok "track real frames" "$OPENSF" track --input "$TMP/rec" --frames 3
   [ "$(grep -c '^frame' "$TMP/out")" -eq 3 ] || bad "track --frames 3 printed $(grep -c '^frame' "$TMP/out") frames"
+  expect_ok "record a recording" "$OPENSF" record --input "$TMP/rec" --out "$TMP/rec2" --frames 4
+  grep -q "recorded 4 frames" "$TMP/out" || bad "record --frames 4 said: $(cat "$TMP/out")"
+  expect_error ".oni from a folder" "OpenNI2 device" "$OPENSF" record --input "$TMP/rec" --out "$TMP/x.oni"
 else
   echo "skipped the real-frame checks: $SHARED/data/real/skeltrack is not here"
 fi
+
+expect_ok "record the Dummy device" "$OPENSF" record --input openni:Dummy --out "$TMP/dummy" --frames 5
+expect_ok "info on it" "$OPENSF" info "$TMP/dummy" --format json
+python3 -c "import json; d=json.load(open('$TMP/out')); assert d['frame_count']==5 and d['width']==320, d" \
+  || bad "Dummy recording is not 5 frames of 320x240"
+expect_error "no such OpenNI2 device" "cannot be opened" "$OPENSF" info openni:NoSuchDevice
+expect_error "bad Kinect index" "must be a number" "$OPENSF" info freenect:one
 
 echo "$passed passed, $failures failed"
 [ "$failures" -eq 0 ]

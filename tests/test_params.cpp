@@ -1,6 +1,7 @@
 // The registry against the manual's table: every parameter the 2012 manual
 // names is present with its default, and the registry's own rules hold.
 #include <map>
+#include <optional>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -15,7 +16,7 @@ namespace {
 struct ManualEntry {
   const char* key;
   const char* manual;
-  ParamValue value;
+  std::optional<ParamValue> value;  // empty where the manual prints no default
 };
 
 // From ../shared/spec/OpenSF-manual.txt (defaults as printed there).
@@ -56,6 +57,9 @@ const std::vector<ManualEntry> kManualTable = {
     {"playback.speed", "setPlaybackSpeed", 1.0},
     {"playback.repeat", "setRepeat", false},
     {"playback.pause", "setPauseMode", false},
+    // Input setters the manual names without a default.
+    {"freenect.tilt_degrees", "setMotorAngle", std::nullopt},
+    {"openni.register_depth", "setRegisterDepth", std::nullopt},
 };
 
 TEST(Registry, HoldsEveryManualParameterWithItsDefault) {
@@ -66,7 +70,9 @@ TEST(Registry, HoldsEveryManualParameterWithItsDefault) {
     const ParamEntry* e = table.find(m.key);
     ASSERT_NE(e, nullptr) << "missing from the registry";
     EXPECT_EQ(e->spec.manual, m.manual);
-    EXPECT_EQ(readRef(e->ref), m.value);
+    if (m.value) {
+      EXPECT_EQ(readRef(e->ref), *m.value);
+    }
   }
 }
 

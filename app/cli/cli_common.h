@@ -23,5 +23,7 @@ void addCommandParams(CLI::App& app);
 void addCommandInfo(CLI::App& app);
 void addCommandConvert(CLI::App& app);
 void addCommandTrack(CLI::App& app);
+void addCommandRecord(CLI::App& app);
+void addCommandDevices(CLI::App& app);
 
 }  // namespace opensf::cli

@@ -10,12 +10,14 @@ namespace opensf::cli {
 void addCommandInfo(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Describe a source: kind, size, frames, fps, intrinsics, ground truth");
   auto name = std::make_shared<std::string>();
+  auto options = std::make_shared<ParamOptions>();
   auto format = std::make_shared<std::string>("text");
   cmd->add_option("source", *name, "folder, FILE.oni, openni[:URI], freenect[:INDEX], synthetic[:CLIP]")
       ->required();
   cmd->add_option("--format", *format, "text or json")->check(CLI::IsMember({"text", "json"}));
-  cmd->callback([name, format] {
-    const auto source = openSource(*name);
+  options->addTo(*cmd);
+  cmd->callback([name, options, format] {
+    const auto source = openSource(*name, options->resolve());
     const SourceInfo& i = source->info();
     const auto& c = i.intrinsics;
     if (*format == "json") {

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   opensf::cli::addCommandInfo(app);
   opensf::cli::addCommandConvert(app);
   opensf::cli::addCommandTrack(app);
+  opensf::cli::addCommandRecord(app);
+  opensf::cli::addCommandDevices(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -3,6 +3,7 @@
 
 #include "cli/cli_common.h"
 #include "core/pipeline/pipeline.h"
+#include "core/sources/prefetcher.h"
 #include "core/sources/source_factory.h"
 
 namespace opensf::cli {
@@ -17,13 +18,19 @@ void addCommandTrack(CLI::App& app) {
   options->addTo(*cmd);
   cmd->callback([input, frames, options] {
     const ParamSet params = options->resolve();
-    const auto source = openSource(*input);
+    const auto source = openSource(*input, params);
     Pipeline pipeline(params, source->info().intrinsics);
-    Frame frame;
+    // The next frame is read while this one is tracked; a recording is
+    // tracked as fast as possible, every frame.
+    PlaybackParams playback = params.playback;
+    if (source->seekable()) playback.speed = 0;
+    Prefetcher prefetcher(*source, playback);
     FrameResult result;
     long long done = 0;
-    while ((*frames < 0 || done < *frames) && source->read(frame)) {
-      pipeline.process(frame, result);
+    while (*frames < 0 || done < *frames) {
+      const auto frame = prefetcher.next();
+      if (!frame) break;
+      pipeline.process(*frame, result);
       std::printf("frame %6lld  t=%8.3f s  valid=%6d px  total=%.3f ms\n", static_cast<long long>(result.index),
                   result.timestamp, result.valid_pixels, result.times.total_ms);
       ++done;

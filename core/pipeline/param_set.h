@@ -5,12 +5,15 @@
 #include "core/features/feature_params.h"
 #include "core/fitting/fitting_params.h"
 #include "core/segmentation/segmentation_params.h"
+#include "core/sources/device_params.h"
 #include "core/sources/playback_params.h"
 
 namespace opensf {
 
 struct ParamSet {
   PlaybackParams playback;
+  OpenNIParams openni;
+  FreenectParams freenect;
   BackgroundParams background;
   SegmentationParams segmentation;
   GeodesicParams geodesic;
@@ -21,6 +24,8 @@ struct ParamSet {
 
   void visit(const ParamVisitor& v) {
     playback.visit(v);
+    openni.visit(v);
+    freenect.visit(v);
     background.visit(v);
     segmentation.visit(v);
     geodesic.visit(v);

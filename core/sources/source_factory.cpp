@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "core/sources/freenect_source.h"
+#include "core/sources/openni_source.h"
 #include "core/sources/recording_source.h"
 #include "core/util/error.h"
 
@@ -26,21 +28,31 @@ const std::vector<SourceKind>& sourceKinds() {
   static const std::vector<SourceKind> kinds = {
       {"FOLDER", "a recording folder (recording.json + PNGs, or plain 16-bit depth PNGs in mm)", true},
       {"FILE.png", "one 16-bit depth PNG (mm) as a one-frame recording", true},
-      {"FILE.oni", "an OpenNI2 recording", false},
-      {"openni[:URI]", "a live OpenNI2 device (first one, or by URI)", false},
-      {"freenect[:INDEX]", "a live Kinect v1 through libfreenect", false},
+      {"FILE.oni", "an OpenNI2 recording", true},
+      {"openni[:INDEX|URI]", "a live OpenNI2 device (the first, by index, or by URI; openni:Dummy is OpenNI2's test device)", true},
+      {"freenect[:INDEX]", "a live Kinect v1 through libfreenect", true},
       {"synthetic[:CLIP]", "the built-in synthetic scene (default clip: demo)", false},
   };
   return kinds;
 }
 
-std::unique_ptr<Source> openSource(const std::string& name) {
+// What follows "kind:" in a source name ("" for the bare kind).
+std::string argumentOf(const std::string& name, const std::string& kind) {
+  return name.size() > kind.size() ? name.substr(kind.size() + 1) : std::string();
+}
+
+std::unique_ptr<Source> openSource(const std::string& name, const ParamSet& params) {
   if (name.empty()) throw Error("no source named (expected a folder, FILE.oni, openni, freenect or synthetic)");
   if (isKind(name, "synthetic")) notBuilt(name, "the synthetic scene");
-  if (isKind(name, "openni")) notBuilt(name, "OpenNI2 device");
-  if (isKind(name, "freenect")) notBuilt(name, "libfreenect (Kinect v1)");
+  if (isKind(name, "openni")) return std::make_unique<OpenNIDeviceSource>(argumentOf(name, "openni"), params.openni);
+  if (isKind(name, "freenect")) {
+    const std::string index = argumentOf(name, "freenect");
+    if (!index.empty() && index.find_first_not_of("0123456789") != std::string::npos)
+      throw Error("source '" + name + "': the Kinect index must be a number (freenect:0)");
+    return std::make_unique<FreenectSource>(index.empty() ? 0 : std::stoi(index), params.freenect);
+  }
   const std::filesystem::path path(name);
-  if (path.extension() == ".oni") notBuilt(name, ".oni playback");
+  if (path.extension() == ".oni") return std::make_unique<OniFileSource>(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec) || path.extension() == ".png")
     return std::make_unique<RecordingSource>(path);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/pipeline/param_set.h"
 #include "core/sources/source.h"
 
 namespace opensf {
@@ -19,6 +20,7 @@ const std::vector<SourceKind>& sourceKinds();
 
 // Opens the named source; throws Error with one clear message when the name
 // is unknown, the file or device is missing, or the kind is not built yet.
-std::unique_ptr<Source> openSource(const std::string& name);
+// Device and synthetic sources take their settings from `params`.
+std::unique_ptr<Source> openSource(const std::string& name, const ParamSet& params = {});
 
 }  // namespace opensf
