@@ -69,6 +69,14 @@ TEST(Recording, RoundTripIsBitExact) {
   EXPECT_EQ(cv::norm(frame.depth, randomFrame(3).depth, cv::NORM_INF), 0.0);
   EXPECT_THROW(source.seek(5), Error);
   EXPECT_THROW(source.seek(-1), Error);
+  // Stepping both ways from frame 3 (the last one read).
+  ASSERT_TRUE(source.step(-1, frame));
+  EXPECT_EQ(frame.index, 2);
+  ASSERT_TRUE(source.step(+2, frame));
+  EXPECT_EQ(frame.index, 4);
+  EXPECT_FALSE(source.step(+1, frame)) << "past the end";
+  EXPECT_FALSE(source.step(-10, frame)) << "before the start";
+  EXPECT_EQ(source.position(), 5) << "a refused step moves nothing";
 }
 
 TEST(Recording, KeepsGroundTruthColourAndPreset) {

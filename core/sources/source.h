@@ -42,6 +42,15 @@ class RecordedSource : public Source {
   virtual void seek(std::int64_t index) = 0;
   // The index the next read() returns.
   virtual std::int64_t position() const = 0;
+  // Reads the frame `delta` away from the last one read (+1 next, -1
+  // previous, -10 ten back); false, and nothing moves, when that frame is
+  // outside the recording.
+  bool step(std::int64_t delta, Frame& frame) {
+    const std::int64_t target = position() - 1 + delta;
+    if (target < 0 || target >= frameCount()) return false;
+    seek(target);
+    return read(frame);
+  }
 };
 
 }  // namespace opensf
