@@ -1,5 +1,16 @@
 # opensf_core: the tracking library. No OpenGL, GLFW or ImGui: it runs
 # headless in the CLI, the tests and the benchmark.
+# The motion clips (assets/motions/*.json) are compiled in, so the binary
+# needs no source tree at run time.
+file(GLOB OPENSF_MOTION_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/motions/*.json)
+set(OPENSF_EMBEDDED_MOTIONS ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_motions.cpp)
+add_custom_command(OUTPUT ${OPENSF_EMBEDDED_MOTIONS}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/assets/motions -DOUT=${OPENSF_EMBEDDED_MOTIONS}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/synthetic/embed_files.cmake
+  DEPENDS ${OPENSF_MOTION_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/synthetic/embed_files.cmake
+  COMMENT "Embedding motion clips"
+  VERBATIM)
+
 add_library(opensf_core STATIC
   util/file_util.cpp
   params/param_table.cpp
@@ -11,6 +22,12 @@ add_library(opensf_core STATIC
   sources/recording_source.cpp
   sources/source_factory.cpp
   pipeline/pipeline.cpp
+  synthetic/body_model.cpp
+  synthetic/motion_clip.cpp
+  synthetic/depth_renderer.cpp
+  synthetic/kinect_sensor_model.cpp
+  synthetic/synthetic_source.cpp
+  ${OPENSF_EMBEDDED_MOTIONS}
 )
 target_include_directories(opensf_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(opensf_core

@@ -12,11 +12,13 @@ void addCommandConvert(CLI::App& app) {
   auto name = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto frames = std::make_shared<long long>(-1);
+  auto options = std::make_shared<ParamOptions>();
   cmd->add_option("source", *name, "the source to convert")->required();
   cmd->add_option("--out", *out, "the new recording folder (must not exist or be empty)")->required();
   cmd->add_option("--frames", *frames, "at most this many frames (default: all)");
-  cmd->callback([name, out, frames] {
-    const auto source = openSource(*name);
+  options->addTo(*cmd);
+  cmd->callback([name, out, frames, options] {
+    const auto source = openSource(*name, options->resolve());
     const SourceInfo& info = source->info();
     if (info.frame_count < 0 && *frames < 0)
       throw Error("source '" + *name + "' is live: say how many frames to convert with --frames");

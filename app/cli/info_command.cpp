@@ -1,9 +1,11 @@
+#include <cstdio>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
 #include "core/sources/source_factory.h"
+#include "core/synthetic/motion_clip.h"
 
 namespace opensf::cli {
 
@@ -14,8 +16,11 @@ void addCommandInfo(CLI::App& app) {
   cmd->add_option("source", *name, "folder, FILE.oni, openni[:URI], freenect[:INDEX], synthetic[:CLIP]")
       ->required();
   cmd->add_option("--format", *format, "text or json")->check(CLI::IsMember({"text", "json"}));
-  cmd->callback([name, format] {
-    const auto source = openSource(*name);
+  auto options = std::make_shared<ParamOptions>();
+  options->addTo(*cmd);
+  cmd->callback([name, format, options] {
+    const auto source = openSource(*name, options->resolve());
+    const bool synthetic = source->info().kind == "synthetic";
     const SourceInfo& i = source->info();
     const auto& c = i.intrinsics;
     if (*format == "json") {
@@ -25,6 +30,12 @@ void addCommandInfo(CLI::App& app) {
                           {"has_ground_truth", i.has_truth},
                           {"intrinsics", {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}}},
                           {"notes", i.notes}};
+      if (synthetic) {
+        j["clips"] = nlohmann::json::array();
+        for (const auto& clip : syntheticClips())
+          j["clips"].push_back({{"name", clip.name}, {"frame_count", clip.frame_count}, {"fps", clip.fps},
+                                {"description", clip.description}});
+      }
       std::cout << j.dump(2) << "\n";
       return;
     }
@@ -37,6 +48,13 @@ void addCommandInfo(CLI::App& app) {
               << "colour:       " << (i.has_color ? "yes" : "no") << "\n"
               << "ground truth: " << (i.has_truth ? "yes" : "no") << "\n";
     for (const auto& n : i.notes) std::cout << "note:         " << n << "\n";
+    if (synthetic) {
+      std::cout << "clips (synthetic:CLIP, or synthetic:/path/to/clip.json):\n";
+      for (const auto& clip : syntheticClips()) {
+        std::printf("  %-14s %5lld frames  %6.1f s  %s\n", clip.name.c_str(), static_cast<long long>(clip.frame_count),
+                    static_cast<double>(clip.frame_count - 1) / clip.fps, clip.description.c_str());
+      }
+    }
   });
 }
 

@@ -17,7 +17,7 @@ void addCommandTrack(CLI::App& app) {
   options->addTo(*cmd);
   cmd->callback([input, frames, options] {
     const ParamSet params = options->resolve();
-    const auto source = openSource(*input);
+    const auto source = openSource(*input, params);
     Pipeline pipeline(params, source->info().intrinsics);
     Frame frame;
     FrameResult result;

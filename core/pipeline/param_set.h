@@ -6,6 +6,7 @@
 #include "core/fitting/fitting_params.h"
 #include "core/segmentation/segmentation_params.h"
 #include "core/sources/playback_params.h"
+#include "core/synthetic/synthetic_params.h"
 
 namespace opensf {
 
@@ -18,6 +19,7 @@ struct ParamSet {
   TrackingParams tracking;
   FittingParams fitting;
   ClassifierParams classifiers;
+  SyntheticParams synthetic;
 
   void visit(const ParamVisitor& v) {
     playback.visit(v);
@@ -28,6 +30,7 @@ struct ParamSet {
     tracking.visit(v);
     fitting.visit(v);
     classifiers.visit(v);
+    synthetic.visit(v);
   }
 };
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/sources/recording_source.h"
+#include "core/synthetic/synthetic_source.h"
 #include "core/util/error.h"
 
 namespace opensf {
@@ -29,14 +30,16 @@ const std::vector<SourceKind>& sourceKinds() {
       {"FILE.oni", "an OpenNI2 recording", false},
       {"openni[:URI]", "a live OpenNI2 device (first one, or by URI)", false},
       {"freenect[:INDEX]", "a live Kinect v1 through libfreenect", false},
-      {"synthetic[:CLIP]", "the built-in synthetic scene (default clip: demo)", false},
+      {"synthetic[:CLIP]", "the built-in synthetic scene (default clip: demo; CLIP may be a .json file)", true},
   };
   return kinds;
 }
 
-std::unique_ptr<Source> openSource(const std::string& name) {
+std::unique_ptr<Source> openSource(const std::string& name) { return openSource(name, ParamSet{}); }
+
+std::unique_ptr<Source> openSource(const std::string& name, const ParamSet& params) {
   if (name.empty()) throw Error("no source named (expected a folder, FILE.oni, openni, freenect or synthetic)");
-  if (isKind(name, "synthetic")) notBuilt(name, "the synthetic scene");
+  if (isKind(name, "synthetic")) return openSyntheticSource(name, params.synthetic);
   if (isKind(name, "openni")) notBuilt(name, "OpenNI2 device");
   if (isKind(name, "freenect")) notBuilt(name, "libfreenect (Kinect v1)");
   const std::filesystem::path path(name);

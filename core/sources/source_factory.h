@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/pipeline/param_set.h"
 #include "core/sources/source.h"
 
 namespace opensf {
@@ -19,6 +20,9 @@ const std::vector<SourceKind>& sourceKinds();
 
 // Opens the named source; throws Error with one clear message when the name
 // is unknown, the file or device is missing, or the kind is not built yet.
+// Sources with parameters of their own (the synthetic scene) take them from
+// `params`; the one-argument form uses the defaults.
+std::unique_ptr<Source> openSource(const std::string& name, const ParamSet& params);
 std::unique_ptr<Source> openSource(const std::string& name);
 
 }  // namespace opensf
