@@ -7,6 +7,7 @@ get_filename_component(OPENSF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOL
 add_executable(opensf_tests
   test_params.cpp
   test_support.cpp
+  test_synthetic.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
 target_compile_definitions(opensf_tests PRIVATE
@@ -25,6 +26,7 @@ add_test(NAME cli.core_is_headless
 if(OPENSF_BUILD_BENCH)
   add_executable(opensf_bench
     bench/bench_io.cpp
+    bench/bench_synthetic.cpp
   )
   target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
 endif()

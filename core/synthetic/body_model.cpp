@@ -59,7 +59,7 @@ int findPoseField(std::string_view name) {
 
 BodyPose standingPose() {
   BodyPose p;
-  p[PoseField::Z] = 2.7;
+  p[PoseField::Z] = 2.9;
   p[PoseField::LeftShoulderAbduct] = 8;
   p[PoseField::RightShoulderAbduct] = 8;
   p[PoseField::LeftElbow] = 10;
@@ -182,7 +182,7 @@ PosedBody poseBody(const BodyDimensions& d, const BodyPose& p) {
   tol(Joint::Pelvis, 0.11 * s * g);
   for (Joint joint : {Joint::LeftShoulder, Joint::RightShoulder}) tol(joint, 0.058 * s * g);
   for (Joint joint : {Joint::LeftElbow, Joint::RightElbow}) tol(joint, 0.047 * s * g);
-  for (Joint joint : {Joint::LeftHand, Joint::RightHand}) tol(joint, 0.045 * s);
+  for (Joint joint : {Joint::LeftHand, Joint::RightHand}) tol(joint, 0.085 * s);  // the hand's long axis
   for (Joint joint : {Joint::LeftHip, Joint::RightHip}) tol(joint, 0.11 * s * g);
   for (Joint joint : {Joint::LeftKnee, Joint::RightKnee}) tol(joint, 0.072 * s * g);
   for (Joint joint : {Joint::LeftFoot, Joint::RightFoot}) tol(joint, 0.05 * s * g);

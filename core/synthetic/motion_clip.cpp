@@ -85,7 +85,7 @@ double addEntry(const json& entry, const std::string& origin, MotionClip& clip) 
   if (!entry.is_object()) fail(origin, "entry", "expected an object (e.g. {\"x\": 0, \"z\": 2.5})");
   checkKnownMembers(entry, origin, "entry.", {"x", "z", "from_x", "speed"});
   const double x = entry.contains("x") ? number(entry["x"], origin, "entry.x", -3, 3) : 0.0;
-  const double z = entry.contains("z") ? number(entry["z"], origin, "entry.z", 0.8, 4.0) : 2.7;
+  const double z = entry.contains("z") ? number(entry["z"], origin, "entry.z", 0.8, 4.0) : 2.9;
   const double from_x = entry.contains("from_x") ? number(entry["from_x"], origin, "entry.from_x", -6, 6) : -2.6;
   const double speed = entry.contains("speed") ? number(entry["speed"], origin, "entry.speed", 0.2, 3) : 1.1;
   BodyPose pose = standingPose();

@@ -39,8 +39,7 @@ struct SyntheticParams {
        .min = 0.8, .max = 1.3, .step = 0.05},
       &build);
     v({.key = "synthetic.second_person", .label = "Second person",
-       .doc = "A second, shorter person walks across the back of the room (not in the ground truth).",
-       .implemented = true},
+       .doc = "A second, shorter person walks across the back of the room (not in the ground truth)."},
       &second_person);
     v({.key = "synthetic.min_range", .label = "Minimum range", .unit = "m",
        .doc = "Nearer surfaces give no reading (0), as on the Kinect v1.", .min = 0.0, .max = 2.0,
