@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/io/recording.h"
 #include "core/params/param_table.h"
@@ -160,6 +161,36 @@ TEST(Synthetic, EveryClipStartsWithTheEmptyRoom) {
     source->render(posedFrame(source->clip()), frame);
     EXPECT_GT(cv::countNonZero(frame.truth->person_mask), 2000);
   }
+}
+
+TEST(Synthetic, FirstFrameBackgroundSubtractionFindsThePerson) {
+  // What the tracker's segmenter does (first frame as background, 15 cm
+  // threshold, largest blob) recovers the true silhouette despite the
+  // sensor artefacts: the scene works like a real sensor for it. (With the
+  // second person on, the two silhouettes can touch and merge into one blob,
+  // as they would on a real sensor, so this checks one person.)
+  SyntheticParams params = smallParams();
+  auto source = openSyntheticSource("synthetic:wave_right", params);
+  Frame background, frame;
+  source->render(0, background);
+  source->render(posedFrame(source->clip()), frame);
+  cv::Mat1f now, before;
+  frame.depth.convertTo(now, CV_32F, 0.001);
+  background.depth.convertTo(before, CV_32F, 0.001);
+  cv::Mat1b foreground = (now > 0) & ((before - now > 0.15f) | (before == 0));
+  cv::Mat1i labels;
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 4);
+  int largest = 0;
+  for (int k = 1; k < n; ++k)
+    if (largest == 0 || stats.at<int>(k, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = k;
+  ASSERT_GT(largest, 0);
+  const cv::Mat1b blob = labels == largest;
+  const cv::Mat1b& truth = frame.truth->person_mask;
+  const double overlap = cv::countNonZero(blob & truth);
+  const double iou = overlap / cv::countNonZero(blob | truth);
+  EXPECT_GT(iou, 0.8) << "largest foreground blob vs the true person mask; precision "
+                      << overlap / cv::countNonZero(blob) << " recall " << overlap / cv::countNonZero(truth);
 }
 
 TEST(Synthetic, SameSeedSameFramesAndSeekEqualsSequentialRead) {

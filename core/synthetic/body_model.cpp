@@ -153,7 +153,8 @@ PosedBody poseBody(const BodyDimensions& d, const BodyPose& p) {
   ellipsoid(at(Joint::Head), head_frame, 0.076 * s, 0.112 * s, 0.095 * s);
   capsule(at(Joint::Neck), at(Joint::Head) - head_frame * Vec3(0, 0.07 * s, 0.01 * s), 0.052 * s);
   ellipsoid(at(Joint::Neck) + spine * Vec3(0, -0.16 * s, 0), spine, 0.165 * s * g, 0.15 * s, 0.105 * s * g);
-  ellipsoid(at(Joint::Torso), spine, 0.145 * s * g, 0.14 * s, 0.1 * s * g);
+  // The abdomen reaches down into the pelvis so the waist does not pinch.
+  ellipsoid(at(Joint::Torso) - spine * Vec3(0, 0.04 * s, 0), spine, 0.145 * s * g, 0.17 * s, 0.1 * s * g);
   ellipsoid(Vec3(0, -0.025 * s, 0), identity, 0.165 * s * g, 0.115 * s, 0.11 * s * g);
   capsule(at(Joint::LeftShoulder), at(Joint::RightShoulder), 0.058 * s * g);
   for (const auto& [shoulder, elbow, hand, arm] :

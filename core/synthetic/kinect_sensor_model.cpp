@@ -24,7 +24,18 @@ std::uint64_t frameSeed(std::uint64_t seed, std::int64_t index) {
 }
 
 KinectSensorModel::KinectSensorModel(const CameraIntrinsics& camera, const SyntheticParams& params)
-    : camera_(camera), params_(params) {}
+    : camera_(camera), params_(params) {
+  // Quantised disparity takes whole values of 1/8 px, so the depths it can
+  // report form a short table; nearer than kNearestLevelZ there is nothing.
+  constexpr double kNearestLevelZ = 0.05;
+  const double units_per_inverse_m = kKinectDisparityFocalPx * kKinectBaseline / kKinectDisparityStepPx;
+  depth_of_level_mm_.assign(static_cast<std::size_t>(units_per_inverse_m / kNearestLevelZ) + 1, 0);
+  for (std::size_t level = 1; level < depth_of_level_mm_.size(); ++level) {
+    const double z = units_per_inverse_m / static_cast<double>(level);
+    if (z >= params.min_range && z <= params.max_range && z * 1000 < 65535)
+      depth_of_level_mm_[level] = static_cast<std::uint16_t>(std::lround(z * 1000));
+  }
+}
 
 void KinectSensorModel::markShadows(const cv::Mat1f& depth) {
   // The projector sits `b` to the camera's right (+x); a surface point at
@@ -63,11 +74,14 @@ void KinectSensorModel::roughenEdges(SplitMix64& rng) {
       if (z == 0) continue;
       const float neighbours[4] = {mid[std::max(u - 1, 0)], mid[std::min(u + 1, cols - 1)], up[u], down[u]};
       const float limit = edgeThreshold(z);
+      // Most pixels are not on an edge: decide that without branches first.
+      const bool on_edge = (std::abs(neighbours[0] - z) > limit) | (std::abs(neighbours[1] - z) > limit) |
+                           (std::abs(neighbours[2] - z) > limit) | (std::abs(neighbours[3] - z) > limit);
+      if (!on_edge) continue;
       int differing = 0;
       float candidates[4];
       for (float n : neighbours)
         if (std::abs(n - z) > limit) candidates[differing++] = n;
-      if (differing == 0) continue;
       const std::uint64_t r = rng.next();
       if ((r & 0xFFFFFFFFull) >= threshold) continue;
       out[u] = (r >> 63) ? 0.0f : candidates[(r >> 32) % static_cast<unsigned>(differing)];
@@ -85,9 +99,9 @@ void KinectSensorModel::apply(const cv::Mat1f& true_depth, std::uint64_t frame_s
   SplitMix64 rng(frame_seed);
   const std::uint64_t dropout_threshold =
       static_cast<std::uint64_t>(std::clamp(params_.dropout_rate, 0.0, 1.0) * 4294967296.0);
-  const double fb = kKinectDisparityFocalPx * kKinectBaseline;
-  const float noise = static_cast<float>(params_.noise);
-  const float steps_per_px = static_cast<float>(1.0 / kKinectDisparityStepPx);
+  // Disparity in quantisation units (1/8 px): units = f b / (z step).
+  const float units_per_inverse_m = static_cast<float>(kKinectDisparityFocalPx * kKinectBaseline / kKinectDisparityStepPx);
+  const float noise_units = static_cast<float>(params_.noise / kKinectDisparityStepPx);
   const bool quantize = params_.quantization;
   const float min_z = static_cast<float>(params_.min_range);
   const float max_z = static_cast<float>(params_.max_range);
@@ -102,23 +116,24 @@ void KinectSensorModel::apply(const cv::Mat1f& true_depth, std::uint64_t frame_s
         out_row[u] = 0;
         continue;
       }
-      float disparity = static_cast<float>(fb / z);
-      if (noise > 0) {
+      float units = units_per_inverse_m / z;
+      if (noise_units > 0) {
         // Sum of four uniforms (Irwin-Hall), scaled to unit variance: close
         // enough to Gaussian for sensor noise and much cheaper.
         const float sum = static_cast<float>(((r >> 32) & 0xFF) + ((r >> 40) & 0xFF) + ((r >> 48) & 0xFF) +
                                              ((r >> 56) & 0xFF) + 2) / 256.0f;
-        disparity += noise * (sum - 2.0f) * 1.7320508f;
+        units += noise_units * (sum - 2.0f) * 1.7320508f;
       }
-      if (quantize) disparity = std::round(disparity * steps_per_px) / steps_per_px;
-      if (disparity <= 0) {
-        out_row[u] = 0;
+      if (quantize) {
+        // Whole units only; the table holds each level's depth in mm (0 out of range).
+        const int level = static_cast<int>(units + 0.5f);
+        out_row[u] = level > 0 && level < static_cast<int>(depth_of_level_mm_.size()) ? depth_of_level_mm_[level] : 0;
         continue;
       }
-      const float measured = static_cast<float>(fb / disparity);
-      out_row[u] = (measured < min_z || measured > max_z)
+      const float measured = units > 0 ? units_per_inverse_m / units : 0.0f;
+      out_row[u] = (measured < min_z || measured > max_z || measured <= 0)
                        ? std::uint16_t{0}
-                       : static_cast<std::uint16_t>(std::lround(std::min(measured * 1000.0f, 65535.0f)));
+                       : static_cast<std::uint16_t>(std::min(measured * 1000.0f + 0.5f, 65535.0f));
     }
   }
 }

@@ -56,6 +56,7 @@ class KinectSensorModel {
   SyntheticParams params_;
   cv::Mat1f depth_;  // working copy; 0 = no reading
   cv::Mat1f edge_source_;
+  std::vector<std::uint16_t> depth_of_level_mm_;  // by disparity in 1/8 px
 };
 
 }  // namespace opensf
