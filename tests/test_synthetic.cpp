@@ -215,6 +215,13 @@ TEST(Synthetic, SameSeedSameFramesAndSeekEqualsSequentialRead) {
     EXPECT_EQ(cv::norm(f.truth->person_mask, sequential[i].truth->person_mask, cv::NORM_INF), 0.0);
     EXPECT_DOUBLE_EQ(f.timestamp, i / 30.0);
   }
+  // Frames are values: reading the next one leaves a kept (shared) one alone.
+  Frame kept;
+  b->seek(4);
+  b->read(kept);
+  const cv::Mat1w shared = kept.depth;
+  b->read(kept);
+  EXPECT_EQ(cv::norm(shared, sequential[4].depth, cv::NORM_INF), 0.0);
   params.seed = 43;
   auto c = openSyntheticSource("synthetic:kick", params);
   c->seek(5);

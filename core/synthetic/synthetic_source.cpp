@@ -58,6 +58,8 @@ void SyntheticSource::render(std::int64_t index, Frame& frame) {
     }
     renderer_.drawBody(body, kFirstPersonLabel);
   }
+  // A fresh image every frame: a caller may still hold (share) the last one.
+  frame.depth = cv::Mat1w();
   sensor_.apply(renderer_.depth(), frameSeed(static_cast<std::uint64_t>(params_.seed), index), frame.depth);
   frame.color.release();
   frame.index = index;
