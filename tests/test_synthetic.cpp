@@ -265,6 +265,33 @@ TEST(Synthetic, OpenSourceUsesTheGivenParameters) {
   EXPECT_TRUE(listed);
 }
 
+TEST(SyntheticRenderer, CapsuleAndEllipsoidHaveTheirExactDepthAndSize) {
+  const DepthRenderer renderer(CameraIntrinsics::kinectV1(640, 480));
+  DepthRenderer r = renderer;
+  // A horizontal capsule 2 m ahead of the camera (camera height 1 m, level),
+  // and a sphere-shaped ellipsoid beside it.
+  PosedBody body;
+  body.capsules.push_back({{-0.3f, 1.0f, 2.0f}, {0.0f, 1.0f, 2.0f}, 0.1f});
+  body.ellipsoids.push_back({{0.5f, 1.0f, 2.5f}, Eigen::Matrix3f::Identity() * 0.2f});
+  r.beginFrame();
+  r.drawBody(body, 7);
+  const CameraIntrinsics& c = r.camera();
+  const Eigen::Vector2f mid = c.project(r.worldToCamera({-0.15f, 1.0f, 2.0f}));
+  EXPECT_NEAR(r.depth()(std::lround(mid.y()), std::lround(mid.x())), 1.9f, 2e-3f) << "front of the capsule";
+  const Eigen::Vector2f centre = c.project(r.worldToCamera({0.5f, 1.0f, 2.5f}));
+  // The ray through the centre meets the sphere |c| - r along the ray.
+  const Eigen::Vector3f sphere_centre = r.worldToCamera({0.5f, 1.0f, 2.5f});
+  const float expected_z = (sphere_centre.norm() - 0.2f) * sphere_centre.z() / sphere_centre.norm();
+  EXPECT_NEAR(r.depth()(std::lround(centre.y()), std::lround(centre.x())), expected_z, 2e-3f) << "front of the sphere";
+  // The capsule's silhouette is about 2 r f / z pixels tall.
+  int tall = 0;
+  for (int v = 0; v < c.height; ++v) tall += r.labels()(v, std::lround(mid.x())) == 7;
+  EXPECT_NEAR(tall, 2 * 0.1 * c.fx / 2.0, 2.0);
+  // Everything else is still the room.
+  EXPECT_EQ(r.labels()(10, 10), DepthRenderer::kRoomLabel);
+  EXPECT_EQ(r.depth()(10, 10), renderer.depth()(10, 10));
+}
+
 // Sensor model on a flat wall facing the camera: one depth everywhere.
 cv::Mat1f flatWall(const CameraIntrinsics& camera, float z) { return cv::Mat1f(camera.height, camera.width, z); }
 
