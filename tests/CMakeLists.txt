@@ -12,6 +12,7 @@ add_executable(opensf_tests
   test_sources.cpp
   test_prefetch_record.cpp
   test_support.cpp
+  test_synthetic.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
 target_compile_definitions(opensf_tests PRIVATE
@@ -30,6 +31,7 @@ add_test(NAME cli.core_is_headless
 if(OPENSF_BUILD_BENCH)
   add_executable(opensf_bench
     bench/bench_io.cpp
+    bench/bench_synthetic.cpp
   )
   target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
 endif()

@@ -23,16 +23,6 @@ TEST(SourceFactory, UnknownNamesGiveOneClearMessage) {
   EXPECT_NE(openError("").find("no source"), std::string::npos);
 }
 
-TEST(SourceFactory, KindsNotBuiltYetSaySo) {
-  for (const auto& kind : sourceKinds()) {
-    if (kind.available) continue;
-    std::string name = kind.syntax.substr(0, kind.syntax.find('['));
-    if (name == "FILE.oni") name = "x.oni";
-    const std::string message = openError(name);
-    EXPECT_NE(message.find("not built yet"), std::string::npos) << name << ": " << message;
-  }
-}
-
 TEST(SourceFactory, OpensAFolderAsARecording) {
   OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
   const auto source = openSource(dir.string());

@@ -7,6 +7,7 @@
 #include "core/segmentation/segmentation_params.h"
 #include "core/sources/device_params.h"
 #include "core/sources/playback_params.h"
+#include "core/synthetic/synthetic_params.h"
 
 namespace opensf {
 
@@ -21,6 +22,7 @@ struct ParamSet {
   TrackingParams tracking;
   FittingParams fitting;
   ClassifierParams classifiers;
+  SyntheticParams synthetic;
 
   void visit(const ParamVisitor& v) {
     playback.visit(v);
@@ -33,6 +35,7 @@ struct ParamSet {
     tracking.visit(v);
     fitting.visit(v);
     classifiers.visit(v);
+    synthetic.visit(v);
   }
 };
 

@@ -5,6 +5,7 @@
 #include "core/sources/freenect_source.h"
 #include "core/sources/openni_source.h"
 #include "core/sources/recording_source.h"
+#include "core/synthetic/synthetic_source.h"
 #include "core/util/error.h"
 
 namespace opensf {
@@ -18,32 +19,28 @@ bool isKind(const std::string& name, const std::string& kind) {
   return name == kind || startsWith(name, kind + ":");
 }
 
-[[noreturn]] void notBuilt(const std::string& name, const std::string& what) {
-  throw Error("source '" + name + "': " + what + " input is not built yet in this version");
+// What follows "kind:" in a source name ("" for the bare kind).
+std::string argumentOf(const std::string& name, const std::string& kind) {
+  return name.size() > kind.size() ? name.substr(kind.size() + 1) : std::string();
 }
 
 }  // namespace
 
 const std::vector<SourceKind>& sourceKinds() {
   static const std::vector<SourceKind> kinds = {
-      {"FOLDER", "a recording folder (recording.json + PNGs, or plain 16-bit depth PNGs in mm)", true},
-      {"FILE.png", "one 16-bit depth PNG (mm) as a one-frame recording", true},
-      {"FILE.oni", "an OpenNI2 recording", true},
-      {"openni[:INDEX|URI]", "a live OpenNI2 device (the first, by index, or by URI; openni:Dummy is OpenNI2's test device)", true},
-      {"freenect[:INDEX]", "a live Kinect v1 through libfreenect", true},
-      {"synthetic[:CLIP]", "the built-in synthetic scene (default clip: demo)", false},
+      {"FOLDER", "a recording folder (recording.json + PNGs, or plain 16-bit depth PNGs in mm)"},
+      {"FILE.png", "one 16-bit depth PNG (mm) as a one-frame recording"},
+      {"FILE.oni", "an OpenNI2 recording"},
+      {"openni[:INDEX|URI]", "a live OpenNI2 device (the first, by index, or by URI; openni:Dummy is OpenNI2's test device)"},
+      {"freenect[:INDEX]", "a live Kinect v1 through libfreenect"},
+      {"synthetic[:CLIP]", "the built-in synthetic scene (default clip: demo; CLIP may be a .json file)"},
   };
   return kinds;
 }
 
-// What follows "kind:" in a source name ("" for the bare kind).
-std::string argumentOf(const std::string& name, const std::string& kind) {
-  return name.size() > kind.size() ? name.substr(kind.size() + 1) : std::string();
-}
-
 std::unique_ptr<Source> openSource(const std::string& name, const ParamSet& params) {
   if (name.empty()) throw Error("no source named (expected a folder, FILE.oni, openni, freenect or synthetic)");
-  if (isKind(name, "synthetic")) notBuilt(name, "the synthetic scene");
+  if (isKind(name, "synthetic")) return openSyntheticSource(name, params.synthetic);
   if (isKind(name, "openni")) return std::make_unique<OpenNIDeviceSource>(argumentOf(name, "openni"), params.openni);
   if (isKind(name, "freenect")) {
     const std::string index = argumentOf(name, "freenect");

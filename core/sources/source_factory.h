@@ -13,13 +13,12 @@ namespace opensf {
 struct SourceKind {
   std::string syntax;       // "synthetic[:CLIP]"
   std::string description;  // one line
-  bool available;           // false until this build can open it
 };
 
 const std::vector<SourceKind>& sourceKinds();
 
 // Opens the named source; throws Error with one clear message when the name
-// is unknown, the file or device is missing, or the kind is not built yet.
+// is unknown or the file or device is missing.
 // Device and synthetic sources take their settings from `params`.
 std::unique_ptr<Source> openSource(const std::string& name, const ParamSet& params = {});
 
