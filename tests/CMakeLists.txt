@@ -46,4 +46,7 @@ target_compile_definitions(opensf_device_tests PRIVATE OPENSF_SHARED_DIR="${OPEN
 pkg_get_variable(FREENECT_LIBDIR libfreenect libdir)
 add_test(NAME devices.openni COMMAND opensf_device_tests --gtest_filter=OpenNI*:Freenect.*:FreenectNoDevice.*)
 add_test(NAME devices.fakenect COMMAND opensf_device_tests --gtest_filter=Fakenect.*)
-set_tests_properties(devices.fakenect PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${FREENECT_LIBDIR}/fakenect")
+# OpenNI2's drivers keep state for the life of the process; tests/lsan.supp names them.
+set(OPENSF_LSAN "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+set_tests_properties(devices.openni cli.end_to_end PROPERTIES ENVIRONMENT "${OPENSF_LSAN}")
+set_tests_properties(devices.fakenect PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${FREENECT_LIBDIR}/fakenect;${OPENSF_LSAN}")

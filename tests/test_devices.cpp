@@ -141,8 +141,12 @@ TEST(Fakenect, FramesComeThroughTheFreenectSourceUnchanged) {
   FreenectSource source(0, params);
   EXPECT_EQ(source.info().intrinsics, CameraIntrinsics::kinectV1());
   Frame frame;
+  std::vector<cv::Mat1w> seen;
+  BackgroundRecorder recorder(dir / "rec", {source.info().name, source.info().intrinsics, 30.0, nullptr});
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(source.read(frame));
+    recorder.record(frame);
+    seen.push_back(frame.depth.clone());
     ASSERT_EQ(frame.depth.size(), cv::Size(640, 480));
     EXPECT_EQ(frame.depth(5, 100), 0) << "no reading stays no reading";
     for (int u : {0, 100, 320, 639})
@@ -150,6 +154,13 @@ TEST(Fakenect, FramesComeThroughTheFreenectSourceUnchanged) {
           << "u=" << u << " frame " << frame.index;
   }
   unsetenv("FAKENECT_PATH");
+  // And recorded into the project's format bit for bit.
+  EXPECT_EQ(recorder.stop().written, 3);
+  RecordingSource recording(dir / "rec");
+  for (const auto& expected : seen) {
+    ASSERT_TRUE(recording.read(frame));
+    EXPECT_EQ(cv::norm(frame.depth, expected, cv::NORM_INF), 0.0);
+  }
 }
 
 TEST(Freenect, DisparityConversionIsMonotonicInKinectRange) {
