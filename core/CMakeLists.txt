@@ -20,6 +20,7 @@ add_library(opensf_core STATIC
   io/depth_png.cpp
   io/recording.cpp
   io/background_recorder.cpp
+  sources/source.cpp
   sources/frame_queue.cpp
   sources/prefetcher.cpp
   sources/recording_source.cpp

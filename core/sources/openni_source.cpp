@@ -286,9 +286,7 @@ bool OniFileSource::read(Frame& frame) {
 }
 
 void OniFileSource::seek(std::int64_t index) {
-  if (index < 0 || index >= info_.frame_count)
-    throw Error("cannot seek to frame " + std::to_string(index) + ": " + info_.name + " has frames 0 to " +
-                std::to_string(info_.frame_count - 1));
+  checkFrameIndex(index);
   // OpenNI2 numbers recorded frames from 1.
   if (streams_->device.getPlaybackControl()->seek(streams_->depth, static_cast<int>(index) + 1) != openni::STATUS_OK)
     throw Error(info_.name + ": seeking to frame " + std::to_string(index) + " failed" + lastError());

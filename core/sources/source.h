@@ -51,6 +51,10 @@ class RecordedSource : public Source {
     seek(target);
     return read(frame);
   }
+
+ protected:
+  // Throws Error unless 0 <= index < frameCount(); for seek().
+  void checkFrameIndex(std::int64_t index) const;
 };
 
 }  // namespace opensf

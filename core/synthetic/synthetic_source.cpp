@@ -96,9 +96,7 @@ bool SyntheticSource::read(Frame& frame) {
 }
 
 void SyntheticSource::seek(std::int64_t index) {
-  if (index < 0 || index >= info_.frame_count)
-    throw Error("cannot seek to frame " + std::to_string(index) + ": " + info_.name + " has frames 0 to " +
-                std::to_string(info_.frame_count - 1));
+  checkFrameIndex(index);
   position_ = index;
 }
 
