@@ -1,6 +1,5 @@
 #include "core/sources/recording_source.h"
 
-#include "core/util/error.h"
 
 namespace opensf {
 
