@@ -10,6 +10,12 @@ add_library(opensf_core STATIC
   io/recording.cpp
   sources/recording_source.cpp
   sources/source_factory.cpp
+  segmentation/background_model.cpp
+  segmentation/segmenter.cpp
+  features/geodesic_map.cpp
+  features/feature_detector.cpp
+  features/hungarian.cpp
+  features/feature_tracker.cpp
   pipeline/pipeline.cpp
 )
 target_include_directories(opensf_core PUBLIC ${PROJECT_SOURCE_DIR})

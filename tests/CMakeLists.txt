@@ -6,6 +6,10 @@ get_filename_component(OPENSF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOL
 
 add_executable(opensf_tests
   test_params.cpp
+  test_segmentation.cpp
+  test_geodesic.cpp
+  test_features.cpp
+  test_tracker.cpp
   test_support.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)

@@ -23,5 +23,7 @@ void addCommandParams(CLI::App& app);
 void addCommandInfo(CLI::App& app);
 void addCommandConvert(CLI::App& app);
 void addCommandTrack(CLI::App& app);
+void addCommandFeatures(CLI::App& app);
+void addCommandSegment(CLI::App& app);
 
 }  // namespace opensf::cli

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   opensf::cli::addCommandInfo(app);
   opensf::cli::addCommandConvert(app);
   opensf::cli::addCommandTrack(app);
+  opensf::cli::addCommandFeatures(app);
+  opensf::cli::addCommandSegment(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

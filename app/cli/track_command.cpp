@@ -24,8 +24,10 @@ void addCommandTrack(CLI::App& app) {
     long long done = 0;
     while ((*frames < 0 || done < *frames) && source->read(frame)) {
       pipeline.process(frame, result);
-      std::printf("frame %6lld  t=%8.3f s  valid=%6d px  total=%.3f ms\n", static_cast<long long>(result.index),
-                  result.timestamp, result.valid_pixels, result.times.total_ms);
+      std::printf("frame %6lld  t=%8.3f s  valid=%6d px  user=%6d px  features=%2zu  tracks=%2zu  total=%.3f ms\n",
+                  static_cast<long long>(result.index), result.timestamp, result.valid_pixels,
+                  result.segment.user_pixels, result.features.points.size(), result.tracks.size(),
+                  result.times.total_ms);
       ++done;
     }
   });

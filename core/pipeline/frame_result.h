@@ -4,11 +4,16 @@
 // into a stage.
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "core/camera/frame.h"
 #include "core/camera/intrinsics.h"
+#include "core/features/feature_detector.h"
+#include "core/features/feature_tracker.h"
+#include "core/features/geodesic_map.h"
+#include "core/segmentation/segmenter.h"
 
 namespace opensf {
 
@@ -28,7 +33,16 @@ struct FrameResult {
   cv::Mat1w depth;            // the input, mm
   int valid_pixels = 0;       // depth readings in the frame
   std::optional<GroundTruth> truth;
+  cv::Mat1w background;       // the background model's image, mm (empty for method none)
+  UserSegment segment;        // foreground, user map, user mask, contours, point cloud
+  GeodesicMap geodesic;       // distances, islands and paths on the working grid
+  FeatureSet features;        // torso and the geodesic extrema
+  std::vector<Track> tracks;  // every live track, measured or extrapolated, by id
   StageTimes times;
+
+  // The buffers are reused frame to frame; a copy that must outlive the next
+  // process() call (a UI snapshot) takes deepCopy().
+  FrameResult deepCopy() const;
 };
 
 }  // namespace opensf

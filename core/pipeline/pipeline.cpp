@@ -5,26 +5,90 @@
 namespace opensf {
 namespace {
 
-double millisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+using Clock = std::chrono::steady_clock;
+
+double millisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
 }  // namespace
 
-Pipeline::Pipeline(const ParamSet& params, const CameraIntrinsics& camera)
-    : params_(params), camera_(camera) {}
+FrameResult FrameResult::deepCopy() const {
+  FrameResult copy = *this;
+  copy.depth = depth.clone();
+  copy.background = background.clone();
+  copy.segment.foreground = segment.foreground.clone();
+  copy.segment.user_map = segment.user_map.clone();
+  copy.segment.user_mask = segment.user_mask.clone();
+  copy.geodesic.distance_padded = geodesic.distance_padded.clone();
+  copy.geodesic.predecessor_padded = geodesic.predecessor_padded.clone();
+  copy.geodesic.points_padded = geodesic.points_padded.clone();
+  copy.geodesic.islands = geodesic.islands.clone();
+  copy.features.patches = features.patches.clone();
+  if (truth) copy.truth->person_mask = truth->person_mask.clone();
+  return copy;
+}
 
-void Pipeline::reset() {}
+Pipeline::Pipeline(const ParamSet& params, const CameraIntrinsics& camera) : camera_(camera) {
+  setParams(params);
+}
+
+void Pipeline::setParams(const ParamSet& params) {
+  params_ = params;
+  segmenter_.setParams({params.background, params.segmentation});
+  geodesic_.setParams({params.geodesic});
+  detector_.setParams(params.features);
+  tracker_.setParams(params.tracking);
+}
+
+void Pipeline::reset() {
+  segmenter_.reset();
+  tracker_.reset();
+}
+
+PipelineState Pipeline::saveState() const { return {segmenter_.saveState(), tracker_.saveState()}; }
+
+void Pipeline::restoreState(const PipelineState& state) {
+  segmenter_.restoreState(state.segmenter);
+  tracker_.restoreState(state.tracker);
+}
 
 void Pipeline::process(const Frame& frame, FrameResult& result) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   result.index = frame.index;
   result.timestamp = frame.timestamp;
   result.intrinsics = camera_;
   result.depth = frame.depth;
-  result.valid_pixels = cv::countNonZero(frame.depth);
+  result.valid_pixels = frame.depth.empty() ? 0 : cv::countNonZero(frame.depth);
   result.truth = frame.truth;
   result.times = {};
+
+  // A frame of another size than the camera was described with (a resized
+  // recording): the same camera at that size.
+  if (!frame.depth.empty() && (frame.depth.cols != camera_.width || frame.depth.rows != camera_.height))
+    camera_ = camera_.scaled(frame.depth.cols, frame.depth.rows);
+  result.intrinsics = camera_;
+
+  auto t = Clock::now();
+  segmenter_.process(frame.depth, camera_, result.segment);
+  if (segmenter_.background().empty())
+    result.background.release();
+  else
+    segmenter_.background().copyTo(result.background);
+  result.times.segmentation_ms = millisecondsSince(t);
+
+  t = Clock::now();
+  geodesic_.process(frame.depth, result.segment.user_mask, result.segment.centroid, camera_, result.geodesic);
+  result.times.geodesic_ms = millisecondsSince(t);
+
+  t = Clock::now();
+  detector_.process(result.geodesic, result.features);
+  result.times.features_ms = millisecondsSince(t);
+
+  t = Clock::now();
+  tracker_.process(result.features, camera_, result.tracks);
+  result.times.tracking_ms = millisecondsSince(t);
+
   result.times.total_ms = millisecondsSince(start);
 }
 

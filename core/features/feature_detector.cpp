@@ -1,0 +1,145 @@
+#include "core/features/feature_detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace opensf {
+
+cv::Point FeatureDetector::climb(const GeodesicMap& map, cv::Point start) const {
+  // Steepest ascent over the 8 neighbours; distances strictly increase, so it stops.
+  cv::Point p = start;
+  float best = map.distanceAt(p.x, p.y);
+  for (;;) {
+    cv::Point next = p;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = p.x + dx, y = p.y + dy;
+        if (x < 0 || y < 0 || x >= map.width || y >= map.height) continue;
+        const float d = map.distanceAt(x, y);
+        if (d > best) {
+          best = d;
+          next = {x, y};
+        }
+      }
+    if (next == p) return p;
+    p = next;
+  }
+}
+
+void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
+  out.has_torso = false;
+  out.points.clear();
+  out.paths.clear();
+  out.patch_count = 0;
+  out.tip_patches = 0;
+  const int rw = std::max(1, params_.iso_patch_resizing.width);
+  const int rh = std::max(1, params_.iso_patch_resizing.height);
+  out.patches.create(rh, rw);
+  out.patches.setTo(-1);
+  if (!map.valid()) return;
+
+  out.has_torso = true;
+  out.torso = map.pointAt(map.source.x, map.source.y);
+  out.torso_pixel = {static_cast<float>(map.source.x * map.step), static_cast<float>(map.source.y * map.step)};
+
+  // Nearest-neighbour resize of the working map to the iso-patch grid.
+  resized_.create(rh, rw);
+  for (int y = 0; y < rh; ++y) {
+    const int sy = std::min(map.height - 1, y * map.height / rh);
+    auto* row = resized_.ptr<float>(y);
+    for (int x = 0; x < rw; ++x) row[x] = map.distanceAt(std::min(map.width - 1, x * map.width / rw), sy);
+  }
+  // 3x3 median against speckle; it must not grow the body, only smooth it.
+  cv::medianBlur(resized_, smoothed_, 3);
+  const float band_width = static_cast<float>(std::max(1e-3, params_.iso_patch_width));
+  bands_.create(rh, rw);
+  for (int y = 0; y < rh; ++y) {
+    const auto* r = resized_.ptr<float>(y);
+    const auto* s = smoothed_.ptr<float>(y);
+    auto* b = bands_.ptr<int>(y);
+    for (int x = 0; x < rw; ++x) b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
+  }
+
+  // Iso-patches: 8-connected regions of one band, flooded with an explicit stack.
+  tips_.clear();
+  int* labels = out.patches.ptr<int>(0);
+  const int* bands = bands_.ptr<int>(0);
+  const float* smooth = smoothed_.ptr<float>(0);
+  for (int start = 0; start < rw * rh; ++start) {
+    if (bands[start] < 0 || labels[start] >= 0) continue;
+    const int band = bands[start];
+    const int label = out.patch_count++;
+    bool higher_neighbour = false;
+    Tip tip{-1.0f, {start % rw, start / rw}};
+    stack_.clear();
+    stack_.push_back(start);
+    labels[start] = label;
+    while (!stack_.empty()) {
+      const int i = stack_.back();
+      stack_.pop_back();
+      const int x = i % rw, y = i / rw;
+      if (smooth[i] > tip.distance) tip = {smooth[i], {x, y}};
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= rw || ny >= rh) continue;
+          const int j = ny * rw + nx;
+          if (bands[j] > band) higher_neighbour = true;
+          if (bands[j] == band && labels[j] < 0) {
+            labels[j] = label;
+            stack_.push_back(j);
+          }
+        }
+    }
+    if (!higher_neighbour) tips_.push_back(tip);
+  }
+  out.tip_patches = static_cast<int>(tips_.size());
+
+  // Each tip climbs the working map to its local maximum.
+  candidates_.clear();
+  for (const Tip& tip : tips_) {
+    cv::Point p{std::min(map.width - 1, (tip.pixel.x * map.width + map.width / 2) / rw),
+                std::min(map.height - 1, (tip.pixel.y * map.height + map.height / 2) / rh)};
+    if (map.distanceAt(p.x, p.y) < 0) {
+      // The resize can land next to the body by a pixel: take the original sample.
+      p = {std::min(map.width - 1, tip.pixel.x * map.width / rw), std::min(map.height - 1, tip.pixel.y * map.height / rh)};
+      if (map.distanceAt(p.x, p.y) < 0) continue;
+    }
+    p = climb(map, p);
+    const bool duplicate = std::any_of(candidates_.begin(), candidates_.end(),
+                                       [&](const FeaturePoint& f) { return f.working == p; });
+    if (duplicate) continue;
+    FeaturePoint f;
+    f.working = p;
+    f.pixel = {static_cast<float>(p.x * map.step), static_cast<float>(p.y * map.step)};
+    f.position = map.pointAt(p.x, p.y);
+    f.geodesic = map.distanceAt(p.x, p.y);
+    candidates_.push_back(f);
+  }
+
+  // Suppress a feature that has a farther one near it, in 3D and along the body.
+  const float radius = static_cast<float>(params_.suppress_radius);
+  for (const FeaturePoint& a : candidates_) {
+    bool suppressed = false;
+    for (const FeaturePoint& b : candidates_)
+      if (b.geodesic > a.geodesic && std::abs(b.geodesic - a.geodesic) < radius &&
+          (b.position - a.position).norm() < radius) {
+        suppressed = true;
+        break;
+      }
+    if (!suppressed) out.points.push_back(a);
+  }
+  std::sort(out.points.begin(), out.points.end(), [](const FeaturePoint& a, const FeaturePoint& b) {
+    if (a.geodesic != b.geodesic) return a.geodesic > b.geodesic;
+    return a.working.y != b.working.y ? a.working.y < b.working.y : a.working.x < b.working.x;
+  });
+  for (FeaturePoint& f : out.points) {
+    f.path_begin = static_cast<int>(out.paths.size());
+    map.pathToSource(f.working.x, f.working.y, out.paths);
+    f.path_length = static_cast<int>(out.paths.size()) - f.path_begin;
+  }
+}
+
+}  // namespace opensf

@@ -1,0 +1,65 @@
+#pragma once
+// Feature points: the geodesic extrema of the body. The geodesic map is
+// resized to features.iso_patch_resizing and cut into iso-patches (connected
+// regions of one features.iso_patch_width band); a patch touching a higher
+// band is not a tip and is dropped; each remaining patch gives its farthest
+// pixel, which then climbs the working-resolution map to a local maximum.
+// Duplicates are merged and a feature close (3D and geodesically) to a
+// farther one is suppressed. The torso is the 3D point at the centroid.
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/features/feature_params.h"
+#include "core/features/geodesic_map.h"
+
+namespace opensf {
+
+struct FeaturePoint {
+  cv::Point2f pixel;          // input image pixel
+  cv::Point working;          // pixel on the geodesic map's working grid
+  Eigen::Vector3f position{0, 0, 0};  // camera-space metres
+  float geodesic = 0;         // metres from the centre along the body
+  int path_begin = 0;         // into FeatureSet::paths: working pixels, feature first, centre last
+  int path_length = 0;
+};
+
+struct FeatureSet {
+  bool has_torso = false;
+  Eigen::Vector3f torso{0, 0, 0};  // camera-space metres
+  cv::Point2f torso_pixel{0, 0};
+  std::vector<FeaturePoint> points;  // farthest first
+  std::vector<cv::Point> paths;      // all paths, flat (no allocation per feature)
+  cv::Mat1i patches;  // iso-patch label per resized pixel (-1 none); for the panels
+  int patch_count = 0;
+  int tip_patches = 0;  // patches with no higher neighbour (one candidate each)
+};
+
+class FeatureDetector {
+ public:
+  using Params = FeatureParams;
+
+  FeatureDetector() = default;
+  explicit FeatureDetector(const Params& params) : params_(params) {}
+  void setParams(const Params& params) { params_ = params; }
+
+  void process(const GeodesicMap& map, FeatureSet& out);
+
+ private:
+  cv::Point climb(const GeodesicMap& map, cv::Point start) const;
+
+  Params params_;
+  cv::Mat1f resized_;
+  cv::Mat1f smoothed_;
+  cv::Mat1i bands_;
+  std::vector<int> stack_;
+  struct Tip {
+    float distance;
+    cv::Point pixel;  // resized grid
+  };
+  std::vector<Tip> tips_;
+  std::vector<FeaturePoint> candidates_;
+};
+
+}  // namespace opensf

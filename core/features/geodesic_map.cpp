@@ -1,0 +1,199 @@
+#include "core/features/geodesic_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace opensf {
+namespace {
+
+constexpr float kBucketWidth = 0.001f;  // metres per bucket (Dial queue)
+
+int workingStep(int input_width, int working_width) {
+  return std::max(1, input_width / std::max(1, working_width));
+}
+
+}  // namespace
+
+cv::Mat1f GeodesicMap::distance() const {
+  if (distance_padded.empty()) return {};
+  return distance_padded(cv::Rect(1, 1, width, height));
+}
+
+void GeodesicMap::pathToSource(int x, int y, std::vector<cv::Point>& path) const {
+  if (!valid() || x < 0 || y < 0 || x >= width || y >= height) return;
+  const int* pred = predecessor_padded.ptr<int>(0);
+  const float* dist = distance_padded.ptr<float>(0);
+  int i = index(x, y);
+  if (dist[i] < 0) return;
+  // A predecessor chain strictly decreases in distance, so it ends; the
+  // bound guards against a corrupted map all the same.
+  for (int guard = 0; i >= 0 && guard <= width * height; ++guard) {
+    path.push_back(pixelOf(i));
+    i = pred[i];
+  }
+}
+
+void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Point2f centroid,
+                             const CameraIntrinsics& camera, GeodesicMap& out) {
+  out.source = {-1, -1};
+  out.max_distance = 0;
+  out.body_pixels = out.reached_pixels = out.island_pixels = 0;
+  if (depth.empty() || user_mask.size() != depth.size()) {
+    out.width = out.height = 0;
+    out.distance_padded.release();
+    out.predecessor_padded.release();
+    out.points_padded.release();
+    out.islands.release();
+    return;
+  }
+  const int step = workingStep(depth.cols, params_.geodesic.working_width);
+  const int w = (depth.cols + step - 1) / step, h = (depth.rows + step - 1) / step;
+  out.width = w;
+  out.height = h;
+  out.step = step;
+  const int stride = w + 2;
+  rays_.build(camera, w, h, step);
+  out.distance_padded.create(h + 2, stride);
+  out.predecessor_padded.create(h + 2, stride);
+  out.points_padded.create(h + 2, stride);
+  out.islands.create(h, w);
+  out.distance_padded.setTo(-1.0f);
+  out.predecessor_padded.setTo(-1);
+  out.points_padded.setTo(cv::Scalar::all(0));
+
+  offsets_.clear();
+  offsets_.insert(offsets_.end(), {-1, 1, -stride, stride});
+  if (neighbourCount() == 8) offsets_.insert(offsets_.end(), {-stride - 1, -stride + 1, stride - 1, stride + 1});
+
+  // Back-project the body once; the edges read these points.
+  auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
+  auto* dist = out.distance_padded.ptr<float>(0);
+  const float cu = centroid.x / static_cast<float>(step), cv_ = centroid.y / static_cast<float>(step);
+  float best = std::numeric_limits<float>::max();
+  int source = -1;
+  for (int y = 0; y < h; ++y) {
+    const auto* d = depth.ptr<std::uint16_t>(y * step);
+    const auto* m = user_mask.ptr<std::uint8_t>(y * step);
+    const float ry = rays_.ry(y);
+    for (int x = 0; x < w; ++x) {
+      const int u = x * step;
+      if (!m[u] || d[u] == 0) continue;
+      const float z = d[u] * 0.001f;
+      const int i = (y + 1) * stride + x + 1;
+      pts[i] = {rays_.rx(x) * z, ry * z, z};
+      dist[i] = std::numeric_limits<float>::infinity();  // on the body, not reached yet
+      ++out.body_pixels;
+      const float du = static_cast<float>(x) - cu, dv = static_cast<float>(y) - cv_;
+      const float d2 = du * du + dv * dv;
+      if (d2 < best) {
+        best = d2;
+        source = i;
+      }
+    }
+  }
+  if (source >= 0) {
+    out.source = out.pixelOf(source);
+    dist[source] = 0;
+    if (params_.queue == GeodesicQueue::BinaryHeap)
+      runHeap(out);
+    else
+      runBuckets(out);
+  }
+
+  // Unreached body pixels are islands; their distance becomes "none" (-1).
+  for (int y = 0; y < h; ++y) {
+    auto* island = out.islands.ptr<std::uint8_t>(y);
+    float* row = dist + (y + 1) * stride + 1;
+    for (int x = 0; x < w; ++x) {
+      island[x] = 0;
+      if (row[x] < 0) continue;
+      if (std::isinf(row[x])) {
+        row[x] = -1;
+        island[x] = 255;
+        ++out.island_pixels;
+      } else {
+        ++out.reached_pixels;
+        out.max_distance = std::max(out.max_distance, row[x]);
+      }
+    }
+  }
+}
+
+// Relaxes the edges of node i (distance di); `push` enqueues an improved node.
+template <class Push>
+static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int* pred,
+                         const std::vector<int>& offsets, float max_dz, Push&& push) {
+  const cv::Vec3f& p = pts[i];
+  for (const int off : offsets) {
+    const int j = i + off;
+    const float dj = dist[j];
+    if (dj < 0) continue;  // off the body (the padding is off the body too)
+    const cv::Vec3f& q = pts[j];
+    const float dz = q[2] - p[2];
+    if (std::abs(dz) > max_dz) continue;  // a depth step: not the same surface
+    const float dx = q[0] - p[0], dy = q[1] - p[1];
+    const float nd = di + std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (nd < dj) {
+      dist[j] = nd;
+      pred[j] = i;
+      push(j, nd);
+    }
+  }
+}
+
+void GeodesicMapper::runHeap(GeodesicMap& out) {
+  const auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
+  auto* dist = out.distance_padded.ptr<float>(0);
+  auto* pred = out.predecessor_padded.ptr<int>(0);
+  const float max_dz = static_cast<float>(params_.geodesic.max_z_dist);
+  heap_.clear();
+  heap_.reserve(static_cast<std::size_t>(out.body_pixels) * 2 + 16);
+  // std::greater on (distance, index): a min-heap.
+  const auto cmp = [](const std::pair<float, int>& a, const std::pair<float, int>& b) { return a > b; };
+  const int source = out.index(out.source.x, out.source.y);
+  heap_.emplace_back(0.0f, source);
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), cmp);
+    const auto [di, i] = heap_.back();
+    heap_.pop_back();
+    if (di > dist[i]) continue;  // stale entry: i was improved after this push
+    relax(i, di, pts, dist, pred, offsets_, max_dz, [&](int j, float nd) {
+      heap_.emplace_back(nd, j);
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+    });
+  }
+}
+
+void GeodesicMapper::runBuckets(GeodesicMap& out) {
+  // Distances quantised into 1 mm buckets, popped in bucket order. Inside a
+  // bucket the order is arbitrary, so a node may be improved after it was
+  // expanded; it is then pushed again and re-expanded (label-correcting), so
+  // the result equals Dijkstra's exactly, at the cost of a little rework.
+  const auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
+  auto* dist = out.distance_padded.ptr<float>(0);
+  auto* pred = out.predecessor_padded.ptr<int>(0);
+  const float max_dz = static_cast<float>(params_.geodesic.max_z_dist);
+  for (auto& b : buckets_) b.clear();
+  const auto bucketOf = [](float d) { return static_cast<std::size_t>(d / kBucketWidth); };
+  std::size_t top = 0;  // one past the highest used bucket
+  const auto push = [&](int j, float nd) {
+    const std::size_t b = bucketOf(nd);
+    if (b >= buckets_.size()) buckets_.resize(b + 256);  // grows to the body's extent once
+    buckets_[b].push_back(j);
+    top = std::max(top, b + 1);
+  };
+  push(out.index(out.source.x, out.source.y), 0.0f);
+  for (std::size_t cur = 0; cur < top; ++cur) {
+    // relax() may push into this same bucket (edges shorter than a bucket) or
+    // grow the bucket array: index afresh, never hold a reference.
+    for (std::size_t k = 0; k < buckets_[cur].size(); ++k) {
+      const int i = buckets_[cur][k];
+      const float di = dist[i];
+      if (bucketOf(di) != cur) continue;  // stale: improved into a bucket already handled
+      relax(i, di, pts, dist, pred, offsets_, max_dz, push);
+    }
+  }
+}
+
+}  // namespace opensf

@@ -1,0 +1,88 @@
+#pragma once
+// The geodesic distance map: Dijkstra over the user's pixels on a working
+// grid, edge weight = 3D distance between the back-projected pixels, edges
+// with a depth step above geodesic.max_z_dist removed. Unreached body pixels
+// are islands. The predecessor of every pixel is kept, so the geodesic path
+// from any feature back to the centre can be walked.
+//
+// Speed: the buffers live in the output and in the mapper and are reused, so
+// a steady stream of frames of one size allocates nothing; the grid has a one
+// pixel off-body border so neighbours need no bounds checks.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/camera/intrinsics.h"
+#include "core/camera/ray_table.h"
+#include "core/features/feature_params.h"
+
+namespace opensf {
+
+struct GeodesicMap {
+  int width = 0;   // working grid (input / step)
+  int height = 0;
+  int step = 1;    // working pixel (x, y) is input pixel (x * step, y * step)
+  // Padded grids ((height + 2) x (width + 2)); index i = (y + 1) * stride + x + 1.
+  cv::Mat1f distance_padded;       // metres; < 0 = not on the body or not reached
+  cv::Mat1i predecessor_padded;    // padded index of the previous pixel toward the source; -1 = none
+  cv::Mat3f points_padded;         // camera-space metres; 0 off the body
+  cv::Mat1b islands;               // width x height: 255 = body pixel the source cannot reach
+  cv::Point source{-1, -1};        // working pixel Dijkstra started from; (-1, -1) = no body
+  float max_distance = 0;
+  int body_pixels = 0;
+  int reached_pixels = 0;
+  int island_pixels = 0;
+
+  int stride() const { return width + 2; }
+  int index(int x, int y) const { return (y + 1) * stride() + x + 1; }
+  cv::Point pixelOf(int index) const { return {index % stride() - 1, index / stride() - 1}; }
+  bool valid() const { return source.x >= 0; }
+  float distanceAt(int x, int y) const { return distance_padded.ptr<float>(0)[index(x, y)]; }
+  Eigen::Vector3f pointAt(int x, int y) const {
+    const cv::Vec3f& p = points_padded.ptr<cv::Vec3f>(0)[index(x, y)];
+    return {p[0], p[1], p[2]};
+  }
+  // The distances on the working grid (a view, no copy).
+  cv::Mat1f distance() const;
+  // Working pixels from (x, y) back to the source, appended to `path`.
+  void pathToSource(int x, int y, std::vector<cv::Point>& path) const;
+};
+
+enum class GeodesicQueue {
+  BinaryHeap,  // std::push_heap/pop_heap on reserved storage, lazy deletion
+  Buckets,     // monotone bucket (Dial) queue, 1 mm buckets, label-correcting: exact
+};
+
+class GeodesicMapper {
+ public:
+  struct Params {
+    GeodesicParams geodesic;
+    GeodesicQueue queue = GeodesicQueue::Buckets;
+  };
+
+  GeodesicMapper() = default;
+  explicit GeodesicMapper(const Params& params) : params_(params) {}
+  void setParams(const Params& params) { params_ = params; }
+  const Params& params() const { return params_; }
+
+  // depth (mm) and the user's mask at input resolution; `centroid` is the
+  // mask's 2D centroid (input pixels). Dijkstra starts at the body pixel
+  // nearest to it (the centroid itself may be off the body).
+  void process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Point2f centroid,
+               const CameraIntrinsics& camera, GeodesicMap& out);
+
+ private:
+  void runHeap(GeodesicMap& out);
+  void runBuckets(GeodesicMap& out);
+  int neighbourCount() const { return params_.geodesic.neighbor_precision == 4 ? 4 : 8; }
+
+  Params params_;
+  RayTable rays_;
+  std::vector<int> offsets_;
+  std::vector<std::pair<float, int>> heap_;
+  std::vector<std::vector<int>> buckets_;
+};
+
+}  // namespace opensf

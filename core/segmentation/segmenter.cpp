@@ -1,0 +1,350 @@
+#include "core/segmentation/segmenter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+namespace opensf {
+namespace {
+
+// Person-size limits (metres) for a component to count as a user: wide enough
+// for a torso seen edge-on, not as wide or tall as a wall.
+constexpr float kMinPersonHeight = 0.4f;
+constexpr float kMaxPersonHeight = 2.6f;
+constexpr float kMaxPersonWidth = 2.5f;
+
+// Floor search (background none): inlier band and how much floor there must be.
+constexpr float kFloorInlier = 0.03f;     // RANSAC inlier distance
+constexpr float kFloorClearance = 0.06f;  // pixels this close above the floor are floor
+constexpr float kFloorMinExtent = 1.0f;   // in x and z: a person's arms are not a floor
+constexpr float kFloorMinNormalY = 0.6f;  // |n.y|: the floor faces up within ~53 degrees
+constexpr int kFloorIterations = 150;
+constexpr int kFloorSamples = 3000;
+
+}  // namespace
+
+SegmenterState SegmenterState::clone() const {
+  SegmenterState copy;
+  copy.background = background.clone();
+  copy.user_map = user_map.clone();
+  copy.next_id = next_id;
+  return copy;
+}
+
+void Segmenter::setParams(const Params& params) {
+  background_.setParams(params.background);
+  params_ = params;
+  const int k = params.segmentation.eroding_size;
+  kernel_ = k > 1 ? cv::getStructuringElement(cv::MORPH_RECT, {k, k}) : cv::Mat();
+}
+
+void Segmenter::reset() {
+  background_.reset();
+  previous_map_.release();
+  next_id_ = 1;
+}
+
+SegmenterState Segmenter::saveState() const {
+  SegmenterState state;
+  state.background = background_.saveState();
+  state.user_map = previous_map_.clone();
+  state.next_id = next_id_;
+  return state;
+}
+
+void Segmenter::restoreState(const SegmenterState& state) {
+  background_.restoreState(state.background);
+  state.user_map.copyTo(previous_map_);
+  next_id_ = state.next_id;
+}
+
+void Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background,
+                                           cv::Mat1b& fg) const {
+  const int threshold_mm = static_cast<int>(std::lround(params_.segmentation.threshold * 1000.0));
+  const bool have_background = !background.empty() && background.size() == depth.size();
+  for (int v = 0; v < depth.rows; ++v) {
+    const auto* d = depth.ptr<std::uint16_t>(v);
+    const auto* b = have_background ? background.ptr<std::uint16_t>(v) : nullptr;
+    auto* f = fg.ptr<std::uint8_t>(v);
+    for (int u = 0; u < depth.cols; ++u) {
+      // A background pixel with no reading cannot mask anything (the manual's
+      // frames are background-removed: their zeros mean "never seen").
+      const bool fore = d[u] != 0 && (!b || b[u] == 0 || std::abs(int(d[u]) - int(b[u])) > threshold_mm);
+      f[u] = fore ? 255 : 0;
+    }
+  }
+}
+
+void Segmenter::findFloor(const cv::Mat1w& depth, FloorPlane& floor) {
+  floor = {};
+  const int max_mm = static_cast<int>(params_.segmentation.max_depth * 1000.0);
+  const int step = std::max(1, static_cast<int>(std::sqrt(double(depth.rows) * depth.cols / kFloorSamples)));
+  samples_.clear();
+  for (int v = 0; v < depth.rows; v += step) {
+    const auto* d = depth.ptr<std::uint16_t>(v);
+    for (int u = 0; u < depth.cols; u += step) {
+      if (d[u] == 0 || d[u] >= max_mm) continue;
+      const float z = d[u] * 0.001f;
+      samples_.emplace_back(rays_.rx(u) * z, rays_.ry(v) * z, z);
+    }
+  }
+  const int n = static_cast<int>(samples_.size());
+  if (n < 50) return;
+  cv::RNG rng(0x0F5F);  // fixed seed: the same frame always gives the same floor
+  int best_count = 0;
+  Eigen::Vector3f best_normal{0, -1, 0};
+  float best_d = 0;
+  for (int it = 0; it < kFloorIterations; ++it) {
+    const auto& a = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
+    const auto& b = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
+    const auto& c = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
+    Eigen::Vector3f normal = (b - a).cross(c - a);
+    const float len = normal.norm();
+    if (len < 1e-6f) continue;
+    normal /= len;
+    if (std::abs(normal.y()) < kFloorMinNormalY) continue;
+    const float d = -normal.dot(a);
+    int count = 0;
+    for (const auto& p : samples_) count += std::abs(normal.dot(p) + d) < kFloorInlier;
+    if (count > best_count) {
+      best_count = count;
+      best_normal = normal;
+      best_d = d;
+    }
+  }
+  if (best_count < std::max(30, n / 20)) return;
+  // Refine by least squares on the inliers; check it is floor-sized.
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = Eigen::Vector3f::Constant(-1e9f);
+  int count = 0;
+  for (const auto& p : samples_) {
+    if (std::abs(best_normal.dot(p) + best_d) >= kFloorInlier) continue;
+    mean += p;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    ++count;
+  }
+  mean /= static_cast<float>(count);
+  if (hi.x() - lo.x() < kFloorMinExtent || hi.z() - lo.z() < kFloorMinExtent) return;
+  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+  for (const auto& p : samples_) {
+    if (std::abs(best_normal.dot(p) + best_d) >= kFloorInlier) continue;
+    const Eigen::Vector3f q = p - mean;
+    cov += q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver(cov);
+  Eigen::Vector3f normal = solver.eigenvectors().col(0);  // smallest eigenvalue
+  if (std::abs(normal.y()) < kFloorMinNormalY) normal = best_normal;
+  float d = -normal.dot(mean);
+  if (d < 0) {  // the camera (origin) is on the positive side: "above the floor" > 0
+    normal = -normal;
+    d = -d;
+  }
+  floor.found = true;
+  floor.normal = normal;
+  floor.d = d;
+}
+
+void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out) {
+  findFloor(depth, out.floor);
+  const int max_mm = static_cast<int>(params_.segmentation.max_depth * 1000.0);
+  // Depth discontinuities split touching objects: a step larger than the
+  // subtraction threshold between neighbours is an object border.
+  const int edge_mm = static_cast<int>(std::lround(params_.segmentation.threshold * 1000.0));
+  const FloorPlane& floor = out.floor;
+  const int w = depth.cols, h = depth.rows;
+  for (int v = 0; v < h; ++v) {
+    const auto* d = depth.ptr<std::uint16_t>(v);
+    const auto* up = depth.ptr<std::uint16_t>(std::max(0, v - 1));
+    const auto* down = depth.ptr<std::uint16_t>(std::min(h - 1, v + 1));
+    auto* f = out.foreground.ptr<std::uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      const int z_mm = d[u];
+      bool fore = z_mm != 0 && z_mm < max_mm;
+      if (fore && floor.found) {
+        const float z = z_mm * 0.001f;
+        const float height = floor.normal.x() * rays_.rx(u) * z + floor.normal.y() * rays_.ry(v) * z +
+                             floor.normal.z() * z + floor.d;
+        fore = height > kFloorClearance;
+      }
+      if (fore) {
+        const int left = u > 0 ? d[u - 1] : 0, right = u + 1 < w ? d[u + 1] : 0;
+        const auto step = [&](int n) { return n != 0 && std::abs(n - z_mm) > edge_mm; };
+        fore = !(step(left) || step(right) || step(up[u]) || step(down[u]));
+      }
+      f[u] = fore ? 255 : 0;
+    }
+  }
+}
+
+bool Segmenter::personSized(const std::vector<cv::Point>& contour, const cv::Mat1w& depth,
+                            const CameraIntrinsics& camera) {
+  // The median depth of the outline (sampled) sizes the component in metres.
+  scratch_.clear();
+  const std::size_t stride = std::max<std::size_t>(1, contour.size() / 64);
+  for (std::size_t i = 0; i < contour.size(); i += stride) {
+    const std::uint16_t z = depth(contour[i]);
+    if (z != 0) scratch_.push_back(z);
+  }
+  if (scratch_.empty()) return false;
+  auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(scratch_.size() / 2);
+  std::nth_element(scratch_.begin(), mid, scratch_.end());
+  const double z = *mid * 0.001;
+  const cv::Rect box = cv::boundingRect(contour);
+  const double width = box.width * z / camera.fx, height = box.height * z / camera.fy;
+  return height >= kMinPersonHeight && height <= kMaxPersonHeight && width <= kMaxPersonWidth;
+}
+
+void Segmenter::assignIds(int n) {
+  // Greedy by overlap with the previous map: the pair sharing most pixels
+  // keeps its id first. n is small (people in view), so the O(n^2 * 256)
+  // search is cheaper than sorting pairs.
+  std::array<bool, 256> used{};
+  std::array<bool, kMaxUsers> done{};
+  for (int round = 0; round < n; ++round) {
+    int best = 0, best_c = -1, best_id = 0;
+    for (int c = 0; c < n; ++c) {
+      if (done[static_cast<std::size_t>(c)]) continue;
+      for (int id = 1; id < 256; ++id)
+        if (!used[static_cast<std::size_t>(id)] && overlap_[static_cast<std::size_t>(c)][static_cast<std::size_t>(id)] > best) {
+          best = overlap_[static_cast<std::size_t>(c)][static_cast<std::size_t>(id)];
+          best_c = c;
+          best_id = id;
+        }
+    }
+    if (best_c < 0) break;
+    used[static_cast<std::size_t>(best_id)] = true;
+    done[static_cast<std::size_t>(best_c)] = true;
+    candidates_[static_cast<std::size_t>(best_c)].id = best_id;
+  }
+  for (int c = 0; c < n; ++c) {
+    if (done[static_cast<std::size_t>(c)]) continue;
+    while (used[static_cast<std::size_t>(next_id_)]) next_id_ = next_id_ % 255 + 1;
+    candidates_[static_cast<std::size_t>(c)].id = next_id_;
+    used[static_cast<std::size_t>(next_id_)] = true;
+    next_id_ = next_id_ % 255 + 1;
+  }
+}
+
+void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out) {
+  out.contours.clear();
+  out.users.clear();
+  out.points.clear();
+  out.user_id = 0;
+  out.user_pixels = 0;
+  out.centroid = {0, 0};
+  out.floor = {};
+  if (depth.empty()) {
+    out.foreground.release();
+    out.user_map.release();
+    out.user_mask.release();
+    return;
+  }
+  const int w = depth.cols, h = depth.rows;
+  rays_.build(camera, w, h);
+  out.foreground.create(h, w);
+  out.user_map.create(h, w);
+  out.user_mask.create(h, w);
+
+  const cv::Mat1w& background = background_.update(depth);
+  if (background_.method() == BackgroundMethod::None)
+    foregroundWithoutBackground(depth, out);
+  else
+    thresholdAgainstBackground(depth, background, out.foreground);
+
+  // Erode (a defined rectangle: the 2012 kernel was uninitialised), then median.
+  const int median = params_.segmentation.median_blur_size;
+  if (!kernel_.empty()) {
+    cv::erode(out.foreground, eroded_, kernel_);
+    if (median > 1)
+      cv::medianBlur(eroded_, out.foreground, median);
+    else
+      eroded_.copyTo(out.foreground);
+  } else if (median > 1) {
+    out.foreground.copyTo(eroded_);
+    cv::medianBlur(eroded_, out.foreground, median);
+  }
+
+  cv::findContours(out.foreground, out.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const std::size_t min_points =
+      static_cast<std::size_t>(w) * h / static_cast<std::size_t>(std::max(1, params_.segmentation.contours_factor));
+  int n = 0;
+  labels_.create(h, w);
+  labels_.setTo(0);
+  for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
+    const auto& contour = out.contours[static_cast<std::size_t>(i)];
+    if (contour.size() < min_points || !personSized(contour, depth, camera)) continue;
+    cv::drawContours(labels_, out.contours, i, cv::Scalar(n + 1), cv::FILLED);
+    candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};
+    overlap_[static_cast<std::size_t>(n)].fill(0);
+    sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
+    ++n;
+  }
+
+  // One pass: pixels, centroid and overlap with last frame's ids per candidate.
+  const bool have_previous = previous_map_.size() == depth.size();
+  for (int v = 0; v < h && n > 0; ++v) {
+    const auto* l = labels_.ptr<std::uint8_t>(v);
+    const auto* d = depth.ptr<std::uint16_t>(v);
+    const auto* prev = have_previous ? previous_map_.ptr<std::uint8_t>(v) : nullptr;
+    for (int u = 0; u < w; ++u) {
+      if (l[u] == 0 || d[u] == 0) continue;
+      const auto c = static_cast<std::size_t>(l[u] - 1);
+      ++candidates_[c].pixels;
+      sum_u_[c] += u;
+      sum_v_[c] += v;
+      if (prev) ++overlap_[c][prev[u]];
+    }
+  }
+  assignIds(n);
+  id_of_label_.fill(0);
+  for (int c = 0; c < n; ++c) {
+    auto& info = candidates_[static_cast<std::size_t>(c)];
+    id_of_label_[static_cast<std::size_t>(c + 1)] = info.pixels > 0 ? info.id : 0;
+    if (info.pixels == 0) continue;
+    info.box = cv::boundingRect(out.contours[static_cast<std::size_t>(info.contour)]);
+    info.centroid = {static_cast<float>(sum_u_[static_cast<std::size_t>(c)] / info.pixels),
+                     static_cast<float>(sum_v_[static_cast<std::size_t>(c)] / info.pixels)};
+    out.users.push_back(info);
+  }
+  // Largest by area, not by outline length: a ragged small blob can have a long outline.
+  std::sort(out.users.begin(), out.users.end(),
+            [](const UserInfo& a, const UserInfo& b) { return a.pixels != b.pixels ? a.pixels > b.pixels : a.id < b.id; });
+  const UserInfo* tracked = nullptr;
+  if (params_.segmentation.user == 0) {
+    if (!out.users.empty()) tracked = &out.users.front();
+  } else {
+    for (const auto& info : out.users)
+      if (info.id == params_.segmentation.user) tracked = &info;
+  }
+  if (tracked) {
+    out.user_id = tracked->id;
+    out.user_pixels = tracked->pixels;
+    out.centroid = tracked->centroid;
+  }
+
+  const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
+  for (int v = 0; v < h; ++v) {
+    const auto* l = labels_.ptr<std::uint8_t>(v);
+    const auto* d = depth.ptr<std::uint16_t>(v);
+    auto* map = out.user_map.ptr<std::uint8_t>(v);
+    auto* mask = out.user_mask.ptr<std::uint8_t>(v);
+    const float ry = rays_.ry(v);
+    for (int u = 0; u < w; ++u) {
+      const auto id = d[u] != 0 ? static_cast<std::uint8_t>(id_of_label_[l[u]]) : std::uint8_t{0};
+      map[u] = id;
+      const bool user = id != 0 && id == tracked_id;
+      mask[u] = user ? 255 : 0;
+      if (user) {
+        const float z = d[u] * 0.001f;
+        out.points.emplace_back(rays_.rx(u) * z, ry * z, z);
+      }
+    }
+  }
+  out.user_map.copyTo(previous_map_);
+  if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
+}
+
+}  // namespace opensf

@@ -1,0 +1,102 @@
+#pragma once
+// SegmentationBackground and its relatives: the user's silhouette out of a
+// depth frame. Background subtraction (or, without a background frame, floor,
+// far range and depth edges removed), erosion, median, external contours; the
+// person-sized components form the user map, whose ids stay stable frame to
+// frame by overlap; the tracked user's filled contour is the user mask.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/camera/intrinsics.h"
+#include "core/camera/ray_table.h"
+#include "core/segmentation/background_model.h"
+#include "core/segmentation/segmentation_params.h"
+
+namespace opensf {
+
+struct UserInfo {
+  int id = 0;              // in the user map, 1..255
+  int pixels = 0;          // filled contour pixels with a reading
+  cv::Rect box;
+  cv::Point2f centroid;    // of those pixels
+  int contour = -1;        // index into UserSegment::contours
+};
+
+// A floor plane n.p + d = 0, n pointing to the camera side (background none).
+struct FloorPlane {
+  bool found = false;
+  Eigen::Vector3f normal{0, -1, 0};
+  float d = 0;
+};
+
+struct UserSegment {
+  cv::Mat1b foreground;  // after threshold, erosion and median: what the contours are found on
+  cv::Mat1b user_map;    // 0 = nobody, else the user's id
+  cv::Mat1b user_mask;   // 255 = the tracked user, with a depth reading
+  std::vector<std::vector<cv::Point>> contours;  // every external contour found
+  std::vector<UserInfo> users;                    // the person-sized ones, largest first
+  int user_id = 0;       // the tracked user's id, 0 = nobody
+  int user_pixels = 0;
+  cv::Point2f centroid{0, 0};       // 2D centroid of the user mask (pixels)
+  std::vector<Eigen::Vector3f> points;  // the user's point cloud, metres
+  FloorPlane floor;
+};
+
+struct SegmenterState {
+  BackgroundState background;
+  cv::Mat1b user_map;  // the previous frame's, for stable ids
+  int next_id = 1;
+  SegmenterState clone() const;
+};
+
+class Segmenter {
+ public:
+  struct Params {
+    BackgroundParams background;
+    SegmentationParams segmentation;
+  };
+
+  Segmenter() = default;
+  explicit Segmenter(const Params& params) { setParams(params); }
+  void setParams(const Params& params);
+  void reset();
+
+  // depth in mm (0 = no reading); `camera` gives metres for the point cloud,
+  // the floor and the person-size check.
+  void process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out);
+
+  const cv::Mat1w& background() const { return background_.background(); }
+  SegmenterState saveState() const;
+  void restoreState(const SegmenterState& state);
+
+ private:
+  void thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
+  void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);
+  void findFloor(const cv::Mat1w& depth, FloorPlane& floor);
+  bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1w& depth,
+                   const CameraIntrinsics& camera);
+  void assignIds(int candidates);
+
+  Params params_;
+  BackgroundModel background_;
+  RayTable rays_;
+  cv::Mat1b eroded_;
+  cv::Mat1b labels_;       // candidate index + 1 per filled contour
+  cv::Mat1b previous_map_;
+  cv::Mat kernel_;
+  int next_id_ = 1;
+  // Per-candidate bookkeeping, fixed size: at most kMaxUsers components.
+  static constexpr int kMaxUsers = 32;
+  std::array<std::array<int, 256>, kMaxUsers> overlap_{};
+  std::array<UserInfo, kMaxUsers> candidates_{};
+  std::array<double, kMaxUsers> sum_u_{}, sum_v_{};
+  std::array<int, 256> id_of_label_{};
+  std::vector<std::uint16_t> scratch_;
+  std::vector<Eigen::Vector3f> samples_;
+};
+
+}  // namespace opensf

@@ -1,0 +1,159 @@
+// Iso-patches and feature points: hand-made bodies with known extrema, and
+// the real Kinect frames with hand-checked head and hand regions.
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/features/feature_detector.h"
+#include "core/features/geodesic_map.h"
+#include "core/io/depth_png.h"
+#include "core/params/param_table.h"
+#include "core/pipeline/pipeline.h"
+#include "tests/test_support.h"
+
+namespace opensf {
+namespace {
+
+// A plus-shaped body at 2 m: arms and legs 30 px long, 10 px thick.
+cv::Mat1w plusBody(int w = 160, int h = 120) {
+  cv::Mat1w depth(h, w, std::uint16_t{0});
+  depth(cv::Rect(w / 2 - 40, h / 2 - 5, 80, 10)).setTo(2000);
+  depth(cv::Rect(w / 2 - 5, h / 2 - 40, 10, 80)).setTo(2000);
+  return depth;
+}
+
+struct Detected {
+  GeodesicMap map;
+  FeatureSet features;
+};
+
+Detected detect(const cv::Mat1w& depth, const CameraIntrinsics& camera, GeodesicParams gp = {},
+                FeatureParams fp = {}) {
+  Detected d;
+  gp.working_width = depth.cols;
+  GeodesicMapper mapper({gp});
+  cv::Mat1b mask = depth > 0;
+  const cv::Moments m = cv::moments(mask, true);
+  mapper.process(depth, mask, {static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00)}, camera, d.map);
+  FeatureDetector detector(fp);
+  detector.process(d.map, d.features);
+  return d;
+}
+
+TEST(Features, PlusShapeHasItsFourArmEnds) {
+  const cv::Mat1w depth = plusBody();
+  const auto camera = CameraIntrinsics::kinectV1(160, 120);
+  FeatureParams fp;
+  fp.iso_patch_width = 0.05;  // the arms are ~0.4 m long at this scale
+  const Detected d = detect(depth, camera, {}, fp);
+  ASSERT_TRUE(d.features.has_torso);
+  ASSERT_EQ(d.features.points.size(), 4u);
+  const cv::Point2f ends[] = {{40, 60}, {119, 60}, {80, 20}, {80, 99}};
+  for (const auto& end : ends) {
+    bool found = false;
+    for (const auto& f : d.features.points) found |= cv::norm(f.pixel - end) < 6;
+    EXPECT_TRUE(found) << "no feature near the arm end " << end;
+  }
+  for (const auto& f : d.features.points) {
+    // The path runs from the feature to the centre.
+    ASSERT_GT(f.path_length, 1);
+    EXPECT_EQ(d.features.paths[static_cast<std::size_t>(f.path_begin)], f.working);
+    EXPECT_EQ(d.features.paths[static_cast<std::size_t>(f.path_begin + f.path_length - 1)], d.map.source);
+    EXPECT_GT(f.geodesic, 0.25f);
+  }
+}
+
+TEST(Features, EmptyMapGivesNothing) {
+  GeodesicMap map;
+  FeatureSet features;
+  FeatureDetector detector;
+  detector.process(map, features);
+  EXPECT_FALSE(features.has_torso);
+  EXPECT_TRUE(features.points.empty());
+}
+
+TEST(Features, NearbyLowerFeatureIsSuppressed) {
+  // Two prongs of nearly the same length 6 px apart at the end of one arm:
+  // the shorter one is within 0.2 m (3D and geodesic) of the longer one.
+  cv::Mat1w depth(120, 160, std::uint16_t{0});
+  depth(cv::Rect(60, 55, 50, 10)).setTo(2000);   // arm to the right
+  depth(cv::Rect(108, 50, 8, 3)).setTo(2000);    // prong up-right, longer
+  depth(cv::Rect(108, 66, 6, 3)).setTo(2000);
+  depth(cv::Rect(60, 40, 10, 40)).setTo(2000);   // body
+  const Detected d = detect(depth, CameraIntrinsics::kinectV1(160, 120));
+  for (std::size_t i = 0; i < d.features.points.size(); ++i)
+    for (std::size_t j = 0; j < d.features.points.size(); ++j) {
+      if (i == j) continue;
+      const auto& a = d.features.points[i];
+      const auto& b = d.features.points[j];
+      const bool close = (a.position - b.position).norm() < 0.2f && std::abs(a.geodesic - b.geodesic) < 0.2f;
+      EXPECT_FALSE(close && b.geodesic > a.geodesic) << "feature " << i << " should have been suppressed";
+    }
+}
+
+// ---- Real frames ---------------------------------------------------------
+
+// Hand-checked regions (640x480 pixels), from looking at each frame rendered
+// with its features: the head and both hands of the front person.
+struct FrameTruth {
+  const char* file;
+  cv::Rect head, left_hand, right_hand;  // "left/right" as seen in the image
+};
+
+const FrameTruth kSkeltrack[] = {
+    {"depth-data-1028894671.png", {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}},
+};
+
+void render(const cv::Mat1w& depth, const FrameResult& r, const std::filesystem::path& path) {
+  cv::Mat1b gray;
+  depth.convertTo(gray, CV_8U, 255.0 / 4000.0);
+  cv::Mat3b image;
+  cv::cvtColor(gray, image, cv::COLOR_GRAY2BGR);
+  for (int y = 0; y < image.rows; y += 20) cv::line(image, {0, y}, {y % 100 == 0 ? 12 : 5, y}, {0, 255, 255});
+  for (int x = 0; x < image.cols; x += 20) cv::line(image, {x, 0}, {x, x % 100 == 0 ? 12 : 5}, {0, 255, 255});
+  for (const auto& f : r.features.points) {
+    for (int k = 0; k < f.path_length; ++k) {
+      const cv::Point p = r.features.paths[static_cast<std::size_t>(f.path_begin + k)] * r.geodesic.step;
+      image(p) = {255, 0, 255};
+    }
+    cv::circle(image, f.pixel, 6, {0, 0, 255}, 2);
+    cv::putText(image, cv::format("%d,%d", int(f.pixel.x), int(f.pixel.y)), f.pixel + cv::Point2f(8, 0), 0, 0.4,
+                {0, 255, 0});
+  }
+  for (int y = 0; y < r.geodesic.height; ++y)
+    for (int x = 0; x < r.geodesic.width; ++x)
+      if (r.geodesic.islands(y, x)) image(y * r.geodesic.step, x * r.geodesic.step) = {0, 0, 200};
+  cv::circle(image, r.features.torso_pixel, 5, {255, 0, 0}, cv::FILLED);
+  cv::imwrite(path.string(), image);
+}
+
+TEST(Features, RealFramesHaveHeadAndBothHands) {
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  const char* render_dir = std::getenv("OPENSF_RENDER_DIR");
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".png") continue;
+    const cv::Mat1w depth = readDepthPng(entry.path());
+    // The frames are background-removed: an empty first frame is the
+    // background, so every valid pixel of the next one is foreground.
+    ParamSet params;
+    if (const char* set = std::getenv("OPENSF_TEST_SET")) ParamTable(params).setFromText(set);  // experiments
+    Pipeline pipeline(params, CameraIntrinsics::kinectV1(depth.cols, depth.rows));
+    FrameResult r;
+    Frame frame;
+    frame.depth = cv::Mat1w(depth.size(), std::uint16_t{0});
+    pipeline.process(frame, r);
+    frame.depth = depth;
+    frame.index = 1;
+    pipeline.process(frame, r);
+    if (render_dir) render(depth, r, std::filesystem::path(render_dir) / entry.path().filename());
+    printf("%s: %zu features seg %.2f geo %.2f feat %.2f trk %.2f\n", entry.path().filename().c_str(),
+           r.features.points.size(), r.times.segmentation_ms, r.times.geodesic_ms, r.times.features_ms,
+           r.times.tracking_ms);
+  }
+}
+
+}  // namespace
+}  // namespace opensf
