@@ -1,5 +1,6 @@
 // Iso-patches and feature points: hand-made bodies with known extrema, and
 // the real Kinect frames with hand-checked head and hand regions.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -104,10 +105,15 @@ struct FrameTruth {
 };
 
 const FrameTruth kSkeltrack[] = {
-    {"depth-data-1028894671.png", {0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}},
+    {"depth-data-1028894671.png", {255, 90, 100, 100}, {60, 320, 90, 90}, {455, 295, 95, 85}},    // arms out
+    {"depth-data-1045879925.png", {280, 90, 100, 110}, {60, 70, 90, 90}, {480, 60, 90, 90}},      // fists up
+    {"depth-data-1058893191.png", {265, 90, 100, 100}, {80, 180, 90, 90}, {430, 160, 90, 90}},    // fists up, lower
+    {"depth-data-1070905432.png", {270, 100, 100, 100}, {0, 20, 80, 80}, {395, 290, 95, 80}},     // hand in front
+    {"depth-data-1166565565.png", {270, 40, 110, 110}, {70, 370, 100, 70}, {410, 0, 100, 100}},   // one arm high
 };
+// depth-data-1399145206.png shows two people: not a single-person frame.
 
-void render(const cv::Mat1w& depth, const FrameResult& r, const std::filesystem::path& path) {
+void render(const cv::Mat1w& depth, const FrameResult& r, const FrameTruth& truth, const std::filesystem::path& path) {
   cv::Mat1b gray;
   depth.convertTo(gray, CV_8U, 255.0 / 4000.0);
   cv::Mat3b image;
@@ -127,32 +133,61 @@ void render(const cv::Mat1w& depth, const FrameResult& r, const std::filesystem:
     for (int x = 0; x < r.geodesic.width; ++x)
       if (r.geodesic.islands(y, x)) image(y * r.geodesic.step, x * r.geodesic.step) = {0, 0, 200};
   cv::circle(image, r.features.torso_pixel, 5, {255, 0, 0}, cv::FILLED);
+  for (const cv::Rect& box : {truth.head, truth.left_hand, truth.right_hand}) cv::rectangle(image, box, {0, 200, 0});
   cv::imwrite(path.string(), image);
 }
 
 TEST(Features, RealFramesHaveHeadAndBothHands) {
   OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
-  const char* render_dir = std::getenv("OPENSF_RENDER_DIR");
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() != ".png") continue;
-    const cv::Mat1w depth = readDepthPng(entry.path());
-    // The frames are background-removed: an empty first frame is the
-    // background, so every valid pixel of the next one is foreground.
+  const char* render_dir = std::getenv("OPENSF_RENDER_DIR");  // set it to look at the frames
+  for (const FrameTruth& truth : kSkeltrack) {
+    SCOPED_TRACE(truth.file);
+    const cv::Mat1w depth = readDepthPng(dir / truth.file);
     ParamSet params;
     if (const char* set = std::getenv("OPENSF_TEST_SET")) ParamTable(params).setFromText(set);  // experiments
     Pipeline pipeline(params, CameraIntrinsics::kinectV1(depth.cols, depth.rows));
+    // The frames are background-removed: an empty first frame is the
+    // background, so every valid pixel of the next one is foreground.
     FrameResult r;
     Frame frame;
     frame.depth = cv::Mat1w(depth.size(), std::uint16_t{0});
     pipeline.process(frame, r);
+    EXPECT_EQ(r.segment.user_pixels, 0);
     frame.depth = depth;
     frame.index = 1;
     pipeline.process(frame, r);
-    if (render_dir) render(depth, r, std::filesystem::path(render_dir) / entry.path().filename());
-    printf("%s: %zu features seg %.2f geo %.2f feat %.2f trk %.2f\n", entry.path().filename().c_str(),
-           r.features.points.size(), r.times.segmentation_ms, r.times.geodesic_ms, r.times.features_ms,
-           r.times.tracking_ms);
+    if (render_dir) render(depth, r, truth, std::filesystem::path(render_dir) / truth.file);
+    ASSERT_TRUE(r.features.has_torso);
+    int spurious = 0;
+    bool head = false, left = false, right = false;
+    for (const auto& f : r.features.points) {
+      const cv::Point p(f.pixel);
+      const bool h = truth.head.contains(p), l = truth.left_hand.contains(p), rt = truth.right_hand.contains(p);
+      head |= h;
+      left |= l;
+      right |= rt;
+      spurious += !(h || l || rt);
+      EXPECT_TRUE(std::isfinite(f.geodesic) && f.position.allFinite());
+    }
+    EXPECT_TRUE(head) << "no head feature";
+    EXPECT_TRUE(left) << "no feature on the hand on the image's left";
+    EXPECT_TRUE(right) << "no feature on the hand on the image's right";
+    EXPECT_LE(spurious, 2);
   }
+}
+
+TEST(Features, TwoPeopleFrameDoesNotBreak) {
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  const cv::Mat1w depth = readDepthPng(dir / "depth-data-1399145206.png");
+  Pipeline pipeline(ParamSet{}, CameraIntrinsics::kinectV1(depth.cols, depth.rows));
+  FrameResult r;
+  Frame frame;
+  frame.depth = cv::Mat1w(depth.size(), std::uint16_t{0});
+  pipeline.process(frame, r);
+  frame.depth = depth;
+  pipeline.process(frame, r);
+  EXPECT_GT(r.segment.user_pixels, 10000);
+  EXPECT_GE(r.features.points.size(), 3u);
 }
 
 }  // namespace

@@ -108,6 +108,12 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
       if (map.distanceAt(p.x, p.y) < 0) continue;
     }
     p = climb(map, p);
+    const int margin = params_.border_margin;
+    if (margin > 0) {
+      const int u = p.x * map.step, v = p.y * map.step;
+      if (u < margin || v < margin || u >= map.width * map.step - margin || v >= map.height * map.step - margin)
+        continue;
+    }
     const bool duplicate = std::any_of(candidates_.begin(), candidates_.end(),
                                        [&](const FeaturePoint& f) { return f.working == p; });
     if (duplicate) continue;
@@ -119,16 +125,33 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
     candidates_.push_back(f);
   }
 
-  // Suppress a feature that has a farther one near it, in 3D and along the body.
+  // Paths first: the suppression below looks along them.
+  path_points_.clear();
+  for (FeaturePoint& f : candidates_) {
+    f.path_begin = static_cast<int>(path_points_.size());
+    map.pathToSource(f.working.x, f.working.y, path_points_);
+    f.path_length = static_cast<int>(path_points_.size()) - f.path_begin;
+  }
+  // Suppress a feature that has a farther one near it, in 3D and along the
+  // body (the 2012 rule), or that lies on a farther feature's path to the
+  // centre (a wrist below its fist: the fist's path runs through it).
   const float radius = static_cast<float>(params_.suppress_radius);
+  const float on_path = radius * 0.5f;
   for (const FeaturePoint& a : candidates_) {
     bool suppressed = false;
-    for (const FeaturePoint& b : candidates_)
-      if (b.geodesic > a.geodesic && std::abs(b.geodesic - a.geodesic) < radius &&
-          (b.position - a.position).norm() < radius) {
+    for (const FeaturePoint& b : candidates_) {
+      if (suppressed) break;
+      if (!(b.geodesic > a.geodesic)) continue;
+      if (std::abs(b.geodesic - a.geodesic) < radius && (b.position - a.position).norm() < radius) {
         suppressed = true;
         break;
       }
+      for (int k = 0; k < b.path_length && !suppressed; ++k) {
+        const cv::Point p = path_points_[static_cast<std::size_t>(b.path_begin + k)];
+        suppressed = map.distanceAt(p.x, p.y) > 0.5f * a.geodesic &&
+                     (map.pointAt(p.x, p.y) - a.position).norm() < on_path;
+      }
+    }
     if (!suppressed) out.points.push_back(a);
   }
   std::sort(out.points.begin(), out.points.end(), [](const FeaturePoint& a, const FeaturePoint& b) {
@@ -136,9 +159,9 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
     return a.working.y != b.working.y ? a.working.y < b.working.y : a.working.x < b.working.x;
   });
   for (FeaturePoint& f : out.points) {
+    const int begin = f.path_begin;
     f.path_begin = static_cast<int>(out.paths.size());
-    map.pathToSource(f.working.x, f.working.y, out.paths);
-    f.path_length = static_cast<int>(out.paths.size()) - f.path_begin;
+    out.paths.insert(out.paths.end(), path_points_.begin() + begin, path_points_.begin() + begin + f.path_length);
   }
 }
 

@@ -60,6 +60,7 @@ class FeatureDetector {
   };
   std::vector<Tip> tips_;
   std::vector<FeaturePoint> candidates_;
+  std::vector<cv::Point> path_points_;
 };
 
 }  // namespace opensf

@@ -8,6 +8,7 @@ struct GeodesicParams {
   double max_z_dist = 0.1;
   int neighbor_precision = 8;
   int working_width = 320;
+  bool bridge_islands = true;
 
   void visit(const ParamVisitor& v) {
     v({.key = "geodesic.max_z_dist", .label = "Max z distance", .unit = "m",
@@ -25,6 +26,11 @@ struct GeodesicParams {
               "about this width); smaller is faster, coarser.",
        .min = 80, .max = 640, .choices = {"80", "160", "320", "640"}},
       &working_width);
+    v({.key = "geodesic.bridge_islands", .label = "Bridge islands",
+       .doc = "Join each island (a part cut off by a depth step, e.g. a hand in front of the body) "
+              "to the body at its 3D-nearest reached pixel, so it gets distances too.",
+       },
+      &bridge_islands);
   }
 };
 
@@ -33,6 +39,7 @@ struct FeatureParams {
   Size2 iso_patch_resizing{160, 120};
   double iso_patch_width = 0.2;
   double suppress_radius = 0.2;
+  int border_margin = 4;
 
   void visit(const ParamVisitor& v) {
     v({.key = "features.iso_patch_resizing", .label = "Iso-patch resizing", .unit = "px",
@@ -50,6 +57,11 @@ struct FeatureParams {
               "that lies farther from the centre is dropped.",
        .min = 0.0, .max = 1.0, .step = 0.01},
       &suppress_radius);
+    v({.key = "features.border_margin", .label = "Border margin", .unit = "px",
+       .doc = "Features this close to the image border are dropped: there the view cuts the "
+              "silhouette, the body does not end (0 = keep them).",
+       .min = 0, .max = 50, .step = 1},
+      &border_margin);
   }
 };
 

@@ -8,6 +8,8 @@ namespace opensf {
 namespace {
 
 constexpr float kBucketWidth = 0.001f;  // metres per bucket (Dial queue)
+constexpr int kBridgeReach = 24;          // input pixels an island may be from the body
+constexpr std::size_t kMinIsland = 8;     // smaller islands are noise, not body parts
 
 int workingStep(int input_width, int working_width) {
   return std::max(1, input_width / std::max(1, working_width));
@@ -92,31 +94,108 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
       }
     }
   }
+  seeds_.clear();
   if (source >= 0) {
     out.source = out.pixelOf(source);
     dist[source] = 0;
-    if (params_.queue == GeodesicQueue::BinaryHeap)
-      runHeap(out);
-    else
-      runBuckets(out);
+    seeds_.push_back(source);
+    run(out);
   }
-
-  // Unreached body pixels are islands; their distance becomes "none" (-1).
+  // Body pixels the source cannot reach over gated edges are islands.
   for (int y = 0; y < h; ++y) {
     auto* island = out.islands.ptr<std::uint8_t>(y);
+    const float* row = dist + (y + 1) * stride + 1;
+    for (int x = 0; x < w; ++x) {
+      const bool unreached = std::isinf(row[x]);
+      island[x] = unreached ? 255 : 0;
+      out.island_pixels += unreached;
+    }
+  }
+  if (out.island_pixels > 0 && params_.geodesic.bridge_islands) bridgeIslands(out);
+
+  // Still unreached: no distance ("none", -1).
+  for (int y = 0; y < h; ++y) {
     float* row = dist + (y + 1) * stride + 1;
     for (int x = 0; x < w; ++x) {
-      island[x] = 0;
       if (row[x] < 0) continue;
       if (std::isinf(row[x])) {
         row[x] = -1;
-        island[x] = 255;
-        ++out.island_pixels;
       } else {
         ++out.reached_pixels;
         out.max_distance = std::max(out.max_distance, row[x]);
       }
     }
+  }
+}
+
+void GeodesicMapper::run(GeodesicMap& out) {
+  if (params_.queue == GeodesicQueue::BinaryHeap)
+    runHeap(out);
+  else
+    runBuckets(out);
+}
+
+void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
+  // An island (a hand in front of the body, a part cut off by its shadow) is
+  // joined to the body by one edge: from its pixel nearest in 3D to a reached
+  // pixel within kBridgeReach input pixels. Its distances then continue over
+  // the normal edges; what is still unreached gets another round.
+  const int w = out.width, h = out.height, stride = out.stride();
+  const auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
+  auto* dist = out.distance_padded.ptr<float>(0);
+  auto* pred = out.predecessor_padded.ptr<int>(0);
+  const int reach = std::max(2, kBridgeReach / out.step);
+  component_.assign(static_cast<std::size_t>(stride) * static_cast<std::size_t>(h + 2), -1);
+  for (int round = 0; round < 3; ++round) {
+    seeds_.clear();
+    std::fill(component_.begin(), component_.end(), -1);
+    int label = 0;
+    for (int start = stride + 1; start < stride * (h + 1); ++start) {
+      if (!std::isinf(dist[start]) || component_[static_cast<std::size_t>(start)] >= 0) continue;
+      // Flood the island (8-connected, unreached pixels).
+      island_.clear();
+      island_.push_back(start);
+      component_[static_cast<std::size_t>(start)] = label;
+      for (std::size_t k = 0; k < island_.size(); ++k) {
+        for (const int off : {-1, 1, -stride, stride, -stride - 1, -stride + 1, stride - 1, stride + 1}) {
+          const int j = island_[k] + off;
+          if (std::isinf(dist[j]) && component_[static_cast<std::size_t>(j)] < 0) {
+            component_[static_cast<std::size_t>(j)] = label;
+            island_.push_back(j);
+          }
+        }
+      }
+      ++label;
+      if (island_.size() < kMinIsland) continue;
+      float best = std::numeric_limits<float>::max();
+      int best_a = -1, best_b = -1;
+      const std::size_t sample = std::max<std::size_t>(1, island_.size() / 100);
+      for (std::size_t k = 0; k < island_.size(); k += sample) {
+        const int a = island_[k];
+        const int ax = a % stride - 1, ay = a / stride - 1;
+        for (int dy = -reach; dy <= reach; ++dy) {
+          if (ay + dy < 0 || ay + dy >= h) continue;
+          for (int dx = -reach; dx <= reach; ++dx) {
+            if (ax + dx < 0 || ax + dx >= w) continue;
+            const int b = a + dy * stride + dx;
+            if (dist[b] < 0 || std::isinf(dist[b])) continue;
+            const cv::Vec3f g = pts[a] - pts[b];
+            const float gap = g.dot(g);
+            if (gap < best) {
+              best = gap;
+              best_a = a;
+              best_b = b;
+            }
+          }
+        }
+      }
+      if (best_a < 0) continue;
+      dist[best_a] = dist[best_b] + std::sqrt(best);
+      pred[best_a] = best_b;
+      seeds_.push_back(best_a);
+    }
+    if (seeds_.empty()) return;
+    run(out);
   }
 }
 
@@ -151,8 +230,8 @@ void GeodesicMapper::runHeap(GeodesicMap& out) {
   heap_.reserve(static_cast<std::size_t>(out.body_pixels) * 2 + 16);
   // std::greater on (distance, index): a min-heap.
   const auto cmp = [](const std::pair<float, int>& a, const std::pair<float, int>& b) { return a > b; };
-  const int source = out.index(out.source.x, out.source.y);
-  heap_.emplace_back(0.0f, source);
+  for (const int seed : seeds_) heap_.emplace_back(dist[seed], seed);
+  std::make_heap(heap_.begin(), heap_.end(), cmp);
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), cmp);
     const auto [di, i] = heap_.back();
@@ -183,8 +262,12 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
     buckets_[b].push_back(j);
     top = std::max(top, b + 1);
   };
-  push(out.index(out.source.x, out.source.y), 0.0f);
-  for (std::size_t cur = 0; cur < top; ++cur) {
+  std::size_t first = std::numeric_limits<std::size_t>::max();
+  for (const int seed : seeds_) {
+    push(seed, dist[seed]);
+    first = std::min(first, bucketOf(dist[seed]));
+  }
+  for (std::size_t cur = first; cur < top; ++cur) {
     // relax() may push into this same bucket (edges shorter than a bucket) or
     // grow the bucket array: index afresh, never hold a reference.
     for (std::size_t k = 0; k < buckets_[cur].size(); ++k) {

@@ -28,7 +28,8 @@ struct GeodesicMap {
   cv::Mat1f distance_padded;       // metres; < 0 = not on the body or not reached
   cv::Mat1i predecessor_padded;    // padded index of the previous pixel toward the source; -1 = none
   cv::Mat3f points_padded;         // camera-space metres; 0 off the body
-  cv::Mat1b islands;               // width x height: 255 = body pixel the source cannot reach
+  cv::Mat1b islands;               // width x height: 255 = body pixel the source cannot reach over
+                                   // gated edges (bridged islands get distances but stay marked)
   cv::Point source{-1, -1};        // working pixel Dijkstra started from; (-1, -1) = no body
   float max_distance = 0;
   int body_pixels = 0;
@@ -74,6 +75,8 @@ class GeodesicMapper {
                const CameraIntrinsics& camera, GeodesicMap& out);
 
  private:
+  void run(GeodesicMap& out);  // from seeds_, whose distances are set
+  void bridgeIslands(GeodesicMap& out);
   void runHeap(GeodesicMap& out);
   void runBuckets(GeodesicMap& out);
   int neighbourCount() const { return params_.geodesic.neighbor_precision == 4 ? 4 : 8; }
@@ -83,6 +86,9 @@ class GeodesicMapper {
   std::vector<int> offsets_;
   std::vector<std::pair<float, int>> heap_;
   std::vector<std::vector<int>> buckets_;
+  std::vector<int> seeds_;
+  std::vector<int> component_;
+  std::vector<int> island_;
 };
 
 }  // namespace opensf

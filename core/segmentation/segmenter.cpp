@@ -228,6 +228,32 @@ void Segmenter::assignIds(int n) {
   }
 }
 
+void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
+  // A hand in front of the body is often cut off the silhouette by its own
+  // depth shadow: small outlines (too small to be a user) within a few pixels
+  // of the tracked user's outline are part of that user.
+  const auto& outline = out.contours[static_cast<std::size_t>(user.contour)];
+  const int gap = std::max(4, out.foreground.cols / 50);
+  const cv::Rect reach(user.box.x - gap, user.box.y - gap, user.box.width + 2 * gap, user.box.height + 2 * gap);
+  std::uint8_t label = 0;
+  for (int c = 0; c < kMaxUsers; ++c)
+    if (candidates_[static_cast<std::size_t>(c)].contour == user.contour) label = static_cast<std::uint8_t>(c + 1);
+  const std::size_t outline_stride = std::max<std::size_t>(1, outline.size() / 400);
+  for (std::size_t i = 0; i < out.contours.size(); ++i) {
+    const auto& part = out.contours[i];
+    if (is_candidate_[i] || part.size() < 8) continue;
+    if ((cv::boundingRect(part) & reach).empty()) continue;
+    const std::size_t part_stride = std::max<std::size_t>(1, part.size() / 64);
+    bool near = false;
+    for (std::size_t a = 0; a < part.size() && !near; a += part_stride)
+      for (std::size_t b = 0; b < outline.size() && !near; b += outline_stride) {
+        const cv::Point d = part[a] - outline[b];
+        near = d.x * d.x + d.y * d.y <= gap * gap;
+      }
+    if (near) cv::drawContours(labels_, out.contours, static_cast<int>(i), cv::Scalar(label), cv::FILLED);
+  }
+}
+
 void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out) {
   out.contours.clear();
   out.users.clear();
@@ -271,12 +297,14 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   const std::size_t min_points =
       static_cast<std::size_t>(w) * h / static_cast<std::size_t>(std::max(1, params_.segmentation.contours_factor));
   int n = 0;
+  is_candidate_.assign(out.contours.size(), 0);
   labels_.create(h, w);
   labels_.setTo(0);
   for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
     if (contour.size() < min_points || !personSized(contour, depth, camera)) continue;
     cv::drawContours(labels_, out.contours, i, cv::Scalar(n + 1), cv::FILLED);
+    is_candidate_[static_cast<std::size_t>(i)] = 1;
     candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};
     overlap_[static_cast<std::size_t>(n)].fill(0);
     sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
@@ -321,8 +349,8 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
   if (tracked) {
     out.user_id = tracked->id;
-    out.user_pixels = tracked->pixels;
     out.centroid = tracked->centroid;
+    attachParts(*tracked, out);
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
@@ -338,6 +366,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
       const bool user = id != 0 && id == tracked_id;
       mask[u] = user ? 255 : 0;
       if (user) {
+        ++out.user_pixels;
         const float z = d[u] * 0.001f;
         out.points.emplace_back(rays_.rx(u) * z, ry * z, z);
       }

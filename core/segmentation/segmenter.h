@@ -80,6 +80,7 @@ class Segmenter {
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1w& depth,
                    const CameraIntrinsics& camera);
   void assignIds(int candidates);
+  void attachParts(const UserInfo& user, const UserSegment& out);
 
   Params params_;
   BackgroundModel background_;
@@ -96,6 +97,7 @@ class Segmenter {
   std::array<double, kMaxUsers> sum_u_{}, sum_v_{};
   std::array<int, 256> id_of_label_{};
   std::vector<std::uint16_t> scratch_;
+  std::vector<char> is_candidate_;
   std::vector<Eigen::Vector3f> samples_;
 };
 
