@@ -29,6 +29,8 @@ add_test(NAME cli.core_is_headless
 if(OPENSF_BUILD_BENCH)
   add_executable(opensf_bench
     bench/bench_io.cpp
+    bench/bench_tracking.cpp
   )
   target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
+  target_compile_definitions(opensf_bench PRIVATE OPENSF_SHARED_DIR="${OPENSF_SHARED_DIR}")
 endif()

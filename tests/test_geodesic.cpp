@@ -1,1 +1,132 @@
+// The geodesic distance map on hand-made bodies with known distances.
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/features/geodesic_map.h"
+#include "core/io/depth_png.h"
+#include "tests/test_support.h"
+
+namespace opensf {
+namespace {
+
+constexpr int kW = 160, kH = 120;
+const CameraIntrinsics kCamera = CameraIntrinsics::kinectV1(kW, kH);
+
+cv::Mat1w plus(std::uint16_t z = 2000) {
+  cv::Mat1w d(kH, kW, std::uint16_t{0});
+  d(cv::Rect(40, 55, 80, 10)).setTo(z);
+  d(cv::Rect(75, 20, 10, 80)).setTo(z);
+  return d;
+}
+
+GeodesicMap run(const cv::Mat1w& depth, GeodesicMapper::Params p = {}, cv::Point2f centroid = {-1, -1}) {
+  p.geodesic.working_width = depth.cols;
+  GeodesicMapper mapper(p);
+  const cv::Mat1b mask = depth > 0;
+  if (centroid.x < 0) {
+    const cv::Moments m = cv::moments(mask, true);
+    centroid = {static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00)};
+  }
+  GeodesicMap map;
+  mapper.process(depth, mask, centroid, kCamera, map);
+  return map;
+}
+
+TEST(Geodesic, PlusShapeDistancesAreArmLengths) {
+  const GeodesicMap map = run(plus());
+  ASSERT_TRUE(map.valid());
+  EXPECT_EQ(map.island_pixels, 0);
+  EXPECT_EQ(map.reached_pixels, map.body_pixels);
+  // From the centre (80, 60) along a straight row: 40 px at 2 m.
+  const double px = 2.0 / kCamera.fx;
+  const float centre = map.distanceAt(map.source.x, 60);
+  EXPECT_NEAR(map.distanceAt(40, 60) - centre, (map.source.x - 40) * px, 0.01);
+  EXPECT_NEAR(map.distanceAt(119, 60) - centre, (119 - map.source.x) * px, 0.01);
+  EXPECT_LT(map.distanceAt(0, 0), 0);  // off the body
+  // The farthest pixels are at the arm ends.
+  double best;
+  cv::Point at;
+  cv::minMaxLoc(map.distance(), nullptr, &best, nullptr, &at);
+  EXPECT_TRUE(at.x <= 41 || at.x >= 118 || at.y <= 21 || at.y >= 98) << at;
+  // The path from an arm end runs back to the source with falling distances.
+  std::vector<cv::Point> path;
+  map.pathToSource(40, 60, path);
+  ASSERT_GT(path.size(), 30u);
+  EXPECT_EQ(path.front(), cv::Point(40, 60));
+  EXPECT_EQ(path.back(), map.source);
+  for (std::size_t i = 1; i < path.size(); ++i)
+    EXPECT_LT(map.distanceAt(path[i].x, path[i].y), map.distanceAt(path[i - 1].x, path[i - 1].y));
+}
+
+TEST(Geodesic, DepthStepCutsALimbOffAsAnIsland) {
+  cv::Mat1w d = plus();
+  d(cv::Rect(40, 55, 20, 10)).setTo(2300);  // the left arm's end is 0.3 m behind: a z step
+  GeodesicMapper::Params p;
+  p.geodesic.bridge_islands = false;
+  const GeodesicMap map = run(d, p);
+  EXPECT_EQ(map.island_pixels, 200);
+  EXPECT_EQ(map.islands(60, 45), 255);
+  EXPECT_LT(map.distanceAt(45, 60), 0);
+  EXPECT_GE(map.distanceAt(70, 60), 0);
+  // Bridged, the island gets distances (over the 0.3 m gap) and stays marked.
+  const GeodesicMap bridged = run(d);
+  EXPECT_EQ(bridged.island_pixels, 200);
+  EXPECT_EQ(bridged.islands(60, 45), 255);
+  EXPECT_GT(bridged.distanceAt(45, 60), bridged.distanceAt(60, 60) + 0.29f);
+}
+
+TEST(Geodesic, CentroidOffTheBodyStartsAtTheNearestBodyPixel) {
+  // A ring: its centroid is in the hole (the 2012 code left the map empty).
+  cv::Mat1w d(kH, kW, std::uint16_t{0});
+  cv::circle(d, {80, 60}, 30, cv::Scalar(2000), 6);
+  const GeodesicMap map = run(d, {}, {80, 60});
+  ASSERT_TRUE(map.valid());
+  EXPECT_NEAR(cv::norm(cv::Point2f(map.source) - cv::Point2f(80, 60)), 27, 3);
+  EXPECT_EQ(map.reached_pixels, map.body_pixels);
+}
+
+TEST(Geodesic, FourNeighboursAreLongerOnDiagonals) {
+  cv::Mat1w d(kH, kW, std::uint16_t{0});
+  d(cv::Rect(40, 20, 80, 80)).setTo(2000);
+  GeodesicMapper::Params p4;
+  p4.geodesic.neighbor_precision = 4;
+  const GeodesicMap m8 = run(d), m4 = run(d, p4);
+  EXPECT_GT(m4.distanceAt(41, 21), m8.distanceAt(41, 21) * 1.2f);  // Manhattan vs octile
+  EXPECT_NEAR(m4.distanceAt(41, m4.source.y), m8.distanceAt(41, m8.source.y), 1e-4);
+}
+
+TEST(Geodesic, HeapAndBucketQueuesAgree) {
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  const cv::Mat1w depth = readDepthPng(dir / "depth-data-1070905432.png");
+  const cv::Mat1b mask = depth > 0;
+  const auto camera = CameraIntrinsics::kinectV1(640, 480);
+  GeodesicMapper::Params heap, buckets;
+  heap.queue = GeodesicQueue::BinaryHeap;
+  buckets.queue = GeodesicQueue::Buckets;
+  GeodesicMap a, b;
+  GeodesicMapper(heap).process(depth, mask, {260, 290}, camera, a);
+  GeodesicMapper(buckets).process(depth, mask, {260, 290}, camera, b);
+  ASSERT_EQ(a.reached_pixels, b.reached_pixels);
+  EXPECT_LT(cv::norm(a.distance(), b.distance(), cv::NORM_INF), 1e-4);
+}
+
+TEST(Geodesic, EmptyInputsGiveAnEmptyMap) {
+  GeodesicMapper mapper;
+  GeodesicMap map;
+  mapper.process(cv::Mat1w(), cv::Mat1b(), {0, 0}, kCamera, map);
+  EXPECT_FALSE(map.valid());
+  mapper.process(cv::Mat1w(kH, kW, std::uint16_t{0}), cv::Mat1b(kH, kW, std::uint8_t{0}), {80, 60}, kCamera, map);
+  EXPECT_FALSE(map.valid());
+  EXPECT_EQ(map.body_pixels, 0);
+  // A mask over pixels without depth is no body either.
+  mapper.process(cv::Mat1w(kH, kW, std::uint16_t{0}), cv::Mat1b(kH, kW, std::uint8_t{255}), {80, 60}, kCamera, map);
+  EXPECT_FALSE(map.valid());
+  std::vector<cv::Point> path;
+  map.pathToSource(3, 3, path);
+  EXPECT_TRUE(path.empty());
+}
+
+}  // namespace
+}  // namespace opensf

@@ -18,7 +18,7 @@ void addCommandSegment(CLI::App& app) {
   auto frames = std::make_shared<long long>(-1);
   auto options = std::make_shared<ParamOptions>();
   cmd->add_option("--input,-i", *input, "the source")->required();
-  cmd->add_option("--out,-o", *out, "the folder for mask_NNNNNN.png (255 = tracked user) and usermap_NNNNNN.png (user ids)")
+  cmd->add_option("--out,-o", *out, "the folder for mask_NNNNNN.png (255 = tracked user), usermap_NNNNNN.png (user ids) and foreground_NNNNNN.png")
       ->required();
   cmd->add_option("--frames", *frames, "stop after this many frames (default: all)");
   options->addTo(*cmd);
@@ -38,14 +38,18 @@ void addCommandSegment(CLI::App& app) {
       if (frame.depth.cols != camera.width || frame.depth.rows != camera.height)
         camera = camera.scaled(frame.depth.cols, frame.depth.rows);
       segmenter.process(frame.depth, camera, segment);
-      for (const char* kind : {"mask", "usermap"}) {
+      if (segment.floor.found)
+        std::printf("floor n=(%.3f %.3f %.3f) d=%.3f\n", segment.floor.normal.x(), segment.floor.normal.y(), segment.floor.normal.z(), segment.floor.d);
+      for (const char* kind : {"mask", "usermap", "foreground"}) {
         std::snprintf(name, sizeof name, "%s_%06lld.png", kind, static_cast<long long>(frame.index));
         const std::string path = (std::filesystem::path(*out) / name).string();
-        const cv::Mat& image = kind[0] == 'm' ? segment.user_mask : segment.user_map;
+        const cv::Mat& image =
+            kind[0] == 'm' ? segment.user_mask : kind[0] == 'u' ? segment.user_map : segment.foreground;
         if (image.empty() || !cv::imwrite(path, image)) throw Error("cannot write '" + path + "'");
       }
-      std::printf("frame %6lld  users=%zu  tracked=%d  user=%d px\n", static_cast<long long>(frame.index),
-                  segment.users.size(), segment.user_id, segment.user_pixels);
+      std::printf("frame %6lld  users=%zu  tracked=%d  user=%d px  contours=%zu  floor=%s\n",
+                  static_cast<long long>(frame.index), segment.users.size(), segment.user_id, segment.user_pixels,
+                  segment.contours.size(), segment.floor.found ? "yes" : "no");
       ++done;
     }
   });

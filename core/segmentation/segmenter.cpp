@@ -19,7 +19,8 @@ constexpr float kMaxPersonWidth = 2.5f;
 constexpr float kFloorInlier = 0.03f;     // RANSAC inlier distance
 constexpr float kFloorClearance = 0.06f;  // pixels this close above the floor are floor
 constexpr float kFloorMinExtent = 1.0f;   // in x and z: a person's arms are not a floor
-constexpr float kFloorMinNormalY = 0.6f;  // |n.y|: the floor faces up within ~53 degrees
+constexpr float kFloorMinNormalY = 0.8f;  // |n.y|: the floor faces up within ~37 degrees (camera pitch)
+constexpr float kFloorMaxNormalX = 0.35f; // |n.x|: and the camera is not rolled much
 constexpr int kFloorIterations = 150;
 constexpr int kFloorSamples = 3000;
 
@@ -104,7 +105,7 @@ void Segmenter::findFloor(const cv::Mat1w& depth, FloorPlane& floor) {
     const float len = normal.norm();
     if (len < 1e-6f) continue;
     normal /= len;
-    if (std::abs(normal.y()) < kFloorMinNormalY) continue;
+    if (std::abs(normal.y()) < kFloorMinNormalY || std::abs(normal.x()) > kFloorMaxNormalX) continue;
     const float d = -normal.dot(a);
     int count = 0;
     for (const auto& p : samples_) count += std::abs(normal.dot(p) + d) < kFloorInlier;
@@ -136,7 +137,7 @@ void Segmenter::findFloor(const cv::Mat1w& depth, FloorPlane& floor) {
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver(cov);
   Eigen::Vector3f normal = solver.eigenvectors().col(0);  // smallest eigenvalue
-  if (std::abs(normal.y()) < kFloorMinNormalY) normal = best_normal;
+  if (std::abs(normal.y()) < kFloorMinNormalY || std::abs(normal.x()) > kFloorMaxNormalX) normal = best_normal;
   float d = -normal.dot(mean);
   if (d < 0) {  // the camera (origin) is on the positive side: "above the floor" > 0
     normal = -normal;

@@ -1,0 +1,142 @@
+// Per-stage benchmarks on the real 640x480 Kinect frames (../shared), one
+// frame per iteration cycling through the five single-person frames, after a
+// warm-up so the buffers have their steady-state size. The "allocs" counter
+// is heap allocations per iteration (global operator new is counted here).
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <new>
+#include <vector>
+
+#include "core/io/depth_png.h"
+#include "core/pipeline/pipeline.h"
+
+namespace {
+
+std::atomic<long long> g_allocations{0};
+
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace opensf;
+
+const std::vector<cv::Mat1w>& realFrames() {
+  static const std::vector<cv::Mat1w> frames = [] {
+    std::vector<cv::Mat1w> out;
+    const std::filesystem::path dir = std::filesystem::path(OPENSF_SHARED_DIR) / "data/real/skeltrack";
+    for (const char* f : {"depth-data-1028894671.png", "depth-data-1045879925.png", "depth-data-1058893191.png",
+                          "depth-data-1070905432.png", "depth-data-1166565565.png"})
+      if (std::filesystem::exists(dir / f)) out.push_back(readDepthPng(dir / f));
+    return out;
+  }();
+  return frames;
+}
+
+const CameraIntrinsics kCamera = CameraIntrinsics::kinectV1(640, 480);
+
+// Everything a stage needs as input, computed once per frame outside the timing.
+struct Prepared {
+  std::vector<FrameResult> results;
+};
+
+Prepared& prepared(const ParamSet& params) {
+  static Prepared p = [&] {
+    Prepared out;
+    for (const auto& depth : realFrames()) {
+      Pipeline pipeline(params, kCamera);
+      Frame frame;
+      frame.depth = cv::Mat1w(depth.size(), std::uint16_t{0});
+      FrameResult r;
+      pipeline.process(frame, r);
+      frame.depth = depth;
+      pipeline.process(frame, r);
+      out.results.push_back(r.deepCopy());
+    }
+    return out;
+  }();
+  return p;
+}
+
+template <class Body>
+void runStage(benchmark::State& state, Body&& body) {
+  const auto& frames = realFrames();
+  if (frames.empty()) {
+    state.SkipWithError("needs ../shared/data/real/skeltrack");
+    return;
+  }
+  for (std::size_t i = 0; i < 3 * frames.size(); ++i) body(i % frames.size());  // warm-up
+  std::size_t i = 0;
+  const long long before = g_allocations.load();
+  for (auto _ : state) body(i++ % frames.size());
+  state.counters["allocs"] = benchmark::Counter(static_cast<double>(g_allocations.load() - before),
+                                                benchmark::Counter::kAvgIterations);
+}
+
+ParamSet defaults() { return ParamSet{}; }
+
+void BM_Segmentation(benchmark::State& state) {
+  Segmenter seg({defaults().background, defaults().segmentation});
+  UserSegment out;
+  seg.process(cv::Mat1w(480, 640, std::uint16_t{0}), kCamera, out);  // the empty background
+  runStage(state, [&](std::size_t k) { seg.process(realFrames()[k], kCamera, out); });
+}
+BENCHMARK(BM_Segmentation)->Unit(benchmark::kMillisecond);
+
+void geodesicBench(benchmark::State& state, GeodesicQueue queue) {
+  GeodesicMapper::Params p{defaults().geodesic, queue};
+  p.geodesic.working_width = static_cast<int>(state.range(0));
+  GeodesicMapper mapper(p);
+  GeodesicMap map;
+  const auto& pre = prepared(defaults());
+  runStage(state, [&](std::size_t k) {
+    const auto& r = pre.results[k];
+    mapper.process(r.depth, r.segment.user_mask, r.segment.centroid, kCamera, map);
+  });
+}
+void BM_GeodesicBuckets(benchmark::State& state) { geodesicBench(state, GeodesicQueue::Buckets); }
+void BM_GeodesicHeap(benchmark::State& state) { geodesicBench(state, GeodesicQueue::BinaryHeap); }
+BENCHMARK(BM_GeodesicBuckets)->Arg(160)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeodesicHeap)->Arg(160)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+
+void BM_Features(benchmark::State& state) {
+  FeatureDetector detector(defaults().features);
+  FeatureSet out;
+  const auto& pre = prepared(defaults());
+  runStage(state, [&](std::size_t k) { detector.process(pre.results[k].geodesic, out); });
+}
+BENCHMARK(BM_Features)->Unit(benchmark::kMillisecond);
+
+void BM_Tracking(benchmark::State& state) {
+  FeatureTracker tracker(defaults().tracking);
+  std::vector<Track> out;
+  const auto& pre = prepared(defaults());
+  // One frame repeated: a steady stream of matched tracks.
+  runStage(state, [&](std::size_t) { tracker.process(pre.results[0].features, kCamera, out); });
+}
+BENCHMARK(BM_Tracking)->Unit(benchmark::kMillisecond);
+
+void BM_PipelineSegmentationToTracking(benchmark::State& state) {
+  Pipeline pipeline(defaults(), kCamera);
+  Frame frame;
+  frame.depth = cv::Mat1w(480, 640, std::uint16_t{0});
+  FrameResult r;
+  pipeline.process(frame, r);
+  runStage(state, [&](std::size_t k) {
+    frame.depth = realFrames()[k];
+    pipeline.process(frame, r);
+  });
+}
+BENCHMARK(BM_PipelineSegmentationToTracking)->Unit(benchmark::kMillisecond);
+
+}  // namespace
