@@ -7,7 +7,7 @@ namespace opensf {
 struct GeodesicParams {
   double max_z_dist = 0.1;
   int neighbor_precision = 8;
-  int working_width = 320;
+  int working_width = 160;
   bool bridge_islands = true;
 
   void visit(const ParamVisitor& v) {

@@ -24,6 +24,9 @@ constexpr float kFloorMaxNormalX = 0.35f; // |n.x|: and the camera is not rolled
 constexpr int kFloorIterations = 150;
 constexpr int kFloorSamples = 3000;
 
+// How near a shadow-cut part must be to the user's outline to belong to it.
+int gapFor(int width) { return std::max(4, width / 50); }
+
 }  // namespace
 
 SegmenterState SegmenterState::clone() const {
@@ -65,15 +68,22 @@ void Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat
                                            cv::Mat1b& fg) const {
   const int threshold_mm = static_cast<int>(std::lround(params_.segmentation.threshold * 1000.0));
   const bool have_background = !background.empty() && background.size() == depth.size();
+  const auto thr = static_cast<std::uint16_t>(std::clamp(threshold_mm, 0, 65535));
   for (int v = 0; v < depth.rows; ++v) {
     const auto* d = depth.ptr<std::uint16_t>(v);
-    const auto* b = have_background ? background.ptr<std::uint16_t>(v) : nullptr;
     auto* f = fg.ptr<std::uint8_t>(v);
+    if (!have_background) {
+      for (int u = 0; u < depth.cols; ++u) f[u] = d[u] != 0 ? 255 : 0;
+      continue;
+    }
+    const auto* b = background.ptr<std::uint16_t>(v);
+    // Branch-free so it vectorises. A background pixel with no reading cannot
+    // mask anything (the manual's frames are background-removed: their zeros
+    // mean "never seen").
     for (int u = 0; u < depth.cols; ++u) {
-      // A background pixel with no reading cannot mask anything (the manual's
-      // frames are background-removed: their zeros mean "never seen").
-      const bool fore = d[u] != 0 && (!b || b[u] == 0 || std::abs(int(d[u]) - int(b[u])) > threshold_mm);
-      f[u] = fore ? 255 : 0;
+      const std::uint16_t diff = d[u] > b[u] ? d[u] - b[u] : b[u] - d[u];
+      const bool fore = (d[u] != 0) & ((b[u] == 0) | (diff > thr));
+      f[u] = static_cast<std::uint8_t>(-static_cast<int>(fore));
     }
   }
 }
@@ -234,7 +244,7 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
   // depth shadow: small outlines (too small to be a user) within a few pixels
   // of the tracked user's outline are part of that user.
   const auto& outline = out.contours[static_cast<std::size_t>(user.contour)];
-  const int gap = std::max(4, out.foreground.cols / 50);
+  const int gap = gapFor(out.foreground.cols);
   const cv::Rect reach(user.box.x - gap, user.box.y - gap, user.box.width + 2 * gap, user.box.height + 2 * gap);
   std::uint8_t label = 0;
   for (int c = 0; c < kMaxUsers; ++c)
@@ -312,13 +322,19 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     ++n;
   }
 
+  // Only the union of the outlines' boxes can hold a user pixel.
+  cv::Rect area;
+  for (std::size_t i = 0; i < out.contours.size(); ++i)
+    if (is_candidate_[i]) area |= cv::boundingRect(out.contours[i]);
+  area = area.empty() ? cv::Rect() : cv::Rect(area.x - gapFor(w), area.y - gapFor(w), area.width + 2 * gapFor(w),
+                                              area.height + 2 * gapFor(w)) & cv::Rect(0, 0, w, h);
   // One pass: pixels, centroid and overlap with last frame's ids per candidate.
   const bool have_previous = previous_map_.size() == depth.size();
-  for (int v = 0; v < h && n > 0; ++v) {
+  for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
     const auto* d = depth.ptr<std::uint16_t>(v);
     const auto* prev = have_previous ? previous_map_.ptr<std::uint8_t>(v) : nullptr;
-    for (int u = 0; u < w; ++u) {
+    for (int u = area.x; u < area.x + area.width; ++u) {
       if (l[u] == 0 || d[u] == 0) continue;
       const auto c = static_cast<std::size_t>(l[u] - 1);
       ++candidates_[c].pixels;
@@ -355,13 +371,16 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
-  for (int v = 0; v < h; ++v) {
+  out.user_map.setTo(0);
+  out.user_mask.setTo(0);
+  out.points.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));  // once: then never grows
+  for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
     const auto* d = depth.ptr<std::uint16_t>(v);
     auto* map = out.user_map.ptr<std::uint8_t>(v);
     auto* mask = out.user_mask.ptr<std::uint8_t>(v);
     const float ry = rays_.ry(v);
-    for (int u = 0; u < w; ++u) {
+    for (int u = area.x; u < area.x + area.width; ++u) {
       const auto id = d[u] != 0 ? static_cast<std::uint8_t>(id_of_label_[l[u]]) : std::uint8_t{0};
       map[u] = id;
       const bool user = id != 0 && id == tracked_id;
