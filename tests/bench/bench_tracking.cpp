@@ -13,6 +13,10 @@
 #include "core/io/depth_png.h"
 #include "core/pipeline/pipeline.h"
 
+// The replacement new/delete below pair malloc with free; GCC cannot see the
+// replacement when it inlines library code and warns of a mismatch.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 namespace {
 
 std::atomic<long long> g_allocations{0};
