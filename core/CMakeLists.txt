@@ -27,6 +27,12 @@ add_library(opensf_core STATIC
   sources/freenect_source.cpp
   sources/openni_source.cpp
   sources/source_factory.cpp
+  segmentation/background_model.cpp
+  segmentation/segmenter.cpp
+  features/geodesic_map.cpp
+  features/feature_detector.cpp
+  features/hungarian.cpp
+  features/feature_tracker.cpp
   pipeline/pipeline.cpp
   synthetic/body_model.cpp
   synthetic/motion_clip.cpp

@@ -11,6 +11,10 @@ add_executable(opensf_tests
   test_recording.cpp
   test_sources.cpp
   test_prefetch_record.cpp
+  test_segmentation.cpp
+  test_geodesic.cpp
+  test_features.cpp
+  test_tracker.cpp
   test_support.cpp
   test_synthetic.cpp
 )
@@ -32,8 +36,10 @@ if(OPENSF_BUILD_BENCH)
   add_executable(opensf_bench
     bench/bench_io.cpp
     bench/bench_synthetic.cpp
+    bench/bench_tracking.cpp
   )
   target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
+  target_compile_definitions(opensf_bench PRIVATE OPENSF_SHARED_DIR="${OPENSF_SHARED_DIR}")
 endif()
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:opensf> ${OPENSF_SHARED_DIR})
 set_tests_properties(cli.end_to_end PROPERTIES TIMEOUT 120)

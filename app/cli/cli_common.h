@@ -25,5 +25,7 @@ void addCommandConvert(CLI::App& app);
 void addCommandTrack(CLI::App& app);
 void addCommandRecord(CLI::App& app);
 void addCommandDevices(CLI::App& app);
+void addCommandFeatures(CLI::App& app);
+void addCommandSegment(CLI::App& app);
 
 }  // namespace opensf::cli

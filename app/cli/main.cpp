@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   opensf::cli::addCommandTrack(app);
   opensf::cli::addCommandRecord(app);
   opensf::cli::addCommandDevices(app);
+  opensf::cli::addCommandFeatures(app);
+  opensf::cli::addCommandSegment(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
