@@ -11,10 +11,13 @@ add_library(opensf_core STATIC
   sources/recording_source.cpp
   sources/source_factory.cpp
   pipeline/pipeline.cpp
+  session/tracking_session.cpp
+  session/script.cpp
 )
+find_package(Threads REQUIRED)  # the tracking session's thread
 target_include_directories(opensf_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(opensf_core
-  PUBLIC opensf::opencv opensf::eigen opensf::json
+  PUBLIC opensf::opencv opensf::eigen opensf::json Threads::Threads
   PRIVATE opensf_warnings)
 
 # The core must never depend on the GUI stack.

@@ -10,6 +10,7 @@ add_executable(opensf_tests
   test_intrinsics.cpp
   test_recording.cpp
   test_sources.cpp
+  test_session.cpp
   test_support.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)

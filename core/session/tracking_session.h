@@ -1,0 +1,121 @@
+#pragma once
+// TrackingSession: owns the open Source and the Pipeline and runs them on
+// its own tracking thread. Callers (the workbench UI, scripts, tests) post
+// SessionCommands and read immutable snapshots: the latest FrameResult, a
+// SessionStatus, the parameters and the timing history. Nothing here ever
+// makes a caller wait for a frame to be read or processed.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/pipeline/frame_result.h"
+#include "core/pipeline/param_set.h"
+#include "core/pipeline/pipeline.h"
+#include "core/session/session_command.h"
+#include "core/session/timing_history.h"
+#include "core/sources/source.h"
+
+namespace opensf {
+
+struct SessionStatus {
+  std::string source_name;  // empty while nothing is open
+  std::string source_description;
+  std::vector<std::string> source_notes;
+  bool seekable = false;
+  std::int64_t frame_count = -1;  // -1: live or unbounded
+  std::int64_t frame_index = -1;  // the frame latestResult() holds; -1: none yet
+  double timestamp = 0;
+  bool playing = false;
+  double speed = 1.0;  // <= 0: as fast as possible
+  bool repeat = false;
+  double tracking_fps = 0;            // frames shown per second over the last second
+  std::uint64_t frames_processed = 0;  // frames shown since the session started
+  std::uint64_t commands_done = 0;     // serial of the last command handled
+  std::uint64_t params_version = 0;    // bumped whenever a parameter changes
+  std::string error;                   // the latest error, for the window
+  std::uint64_t error_count = 0;       // bumped with every error
+  std::string message;                 // the latest note ("saved preset ...")
+};
+
+class TrackingSession {
+ public:
+  explicit TrackingSession(const ParamSet& params = {});
+  ~TrackingSession();
+  TrackingSession(const TrackingSession&) = delete;
+  TrackingSession& operator=(const TrackingSession&) = delete;
+
+  // Queues a command; returns its serial (see SessionStatus::commands_done).
+  std::uint64_t post(SessionCommand command);
+
+  std::shared_ptr<const FrameResult> latestResult() const;
+  SessionStatus status() const;
+  ParamSet params() const;
+  TimingHistory timings() const;
+
+  // For scripts and tests only (the UI polls status() instead): blocks until
+  // the command with `serial` has been handled, or the timeout passes.
+  bool waitFor(std::uint64_t serial, std::chrono::milliseconds timeout) const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  void run();
+  void handle(const SessionCommand& command);
+  void handleBatch(std::deque<SessionCommand>& batch);
+  void openNamed(const std::string& name);
+  void setParam(const std::string& key, const ParamValue& value);
+  void paramsChanged(bool affects_result);
+  void setPlaying(bool playing);
+  void stepBy(std::int64_t count);
+  void requestFrame(std::int64_t index);
+  void showRequestedFrame();
+  void showFrame(std::int64_t index);
+  void prepareStateFor(std::int64_t index);
+  bool prefetchNext();
+  void advancePlayback();
+  std::optional<Clock::time_point> nextDue() const;
+  void processAndPublish(const Frame& frame);
+  void reportError(const std::string& message);
+  void note(const std::string& message);
+  std::int64_t lastIndex() const;
+  RecordedSource* recorded() const;
+
+  // Tracking-thread state: touched only by run() and what it calls.
+  ParamSet params_;
+  std::unique_ptr<Source> source_;
+  std::unique_ptr<Pipeline> pipeline_;
+  std::int64_t current_ = -1;          // index of the frame on show
+  double current_timestamp_ = 0;
+  std::int64_t next_sequential_ = 0;   // the frame the pipeline state is ready for
+  std::optional<std::int64_t> requested_;  // frame to show once the batch is handled
+  bool reprocess_ = false;             // a parameter changed: show the current frame again
+  bool playing_ = false;
+  std::optional<Frame> prefetched_;    // the next frame while playing, read ahead of its time
+  Clock::time_point last_due_{};
+  std::deque<Clock::time_point> shown_times_;  // for tracking_fps
+
+  // Shared with callers, under their mutexes.
+  mutable std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<SessionCommand> queue_;
+  std::uint64_t posted_ = 0;
+  bool stopping_ = false;
+
+  mutable std::mutex publish_mutex_;
+  mutable std::condition_variable done_cv_;
+  std::shared_ptr<const FrameResult> latest_;
+  SessionStatus status_;
+  ParamSet published_params_;
+  TimingHistory timings_;
+
+  std::thread thread_;  // last: starts after everything above exists
+};
+
+}  // namespace opensf
