@@ -8,3 +8,12 @@ add_executable(opensf
 )
 target_include_directories(opensf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(opensf PRIVATE opensf_core opensf::cli11 opensf_warnings)
+
+# The workbench (GUI). Shaders are read at run time: shaders/ beside the
+# installed binary, else the source tree's, else --shaders DIR.
+add_executable(opensf-workbench workbench/main.cpp)
+target_link_libraries(opensf-workbench PRIVATE opensf_ui opensf::cli11 opensf_warnings)
+target_compile_definitions(opensf-workbench PRIVATE OPENSF_SHADER_SOURCE_DIR="${PROJECT_SOURCE_DIR}/shaders")
+include(GNUInstallDirs)
+install(TARGETS opensf opensf-workbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/shaders/ DESTINATION ${CMAKE_INSTALL_BINDIR}/shaders)

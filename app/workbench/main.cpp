@@ -1,0 +1,244 @@
+// opensf-workbench: the GUI. Interactive by default; --screenshot, --script
+// and --measure-frames drive the same session commands the buttons post and
+// exit, which is how the GUI tests and the docs' screenshots run it.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <imgui.h>
+#include <nlohmann/json.hpp>
+
+#include "core/params/param_table.h"
+#include "core/params/preset.h"
+#include "core/session/script.h"
+#include "core/session/tracking_session.h"
+#include "core/util/error.h"
+#include "core/util/file_util.h"
+#include "ui/app_window.h"
+#include "ui/gl/screenshot.h"
+#include "ui/workbench.h"
+
+namespace opensf {
+namespace {
+
+// The built-in synthetic scene (another issue). Until it is built,
+// openSource() says so and the window shows that error; nothing else changes.
+constexpr const char* kDefaultSource = "synthetic:demo";
+constexpr double kIdleFrameSeconds = 1.0 / 60.0;
+
+struct Options {
+  std::string source = kDefaultSource;
+  std::string preset;
+  std::vector<std::string> sets;
+  std::string screenshot;
+  int frames = 1;
+  std::string script;
+  std::string size = "1280x800";
+  std::string shaders;
+  std::string state_file;
+  int measure_frames = 0;
+  bool list_windows = false;
+  bool paused = false;
+};
+
+std::pair<int, int> parseSize(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 320 || h < 240 || w > 8192 || h > 8192)
+    throw Error("--size '" + text + "': expected WIDTHxHEIGHT, at least 320x240 (e.g. 1280x800)");
+  return {w, h};
+}
+
+// --shaders DIR, else shaders/ beside the binary (installed), else the
+// source tree's (a build that is not installed).
+std::filesystem::path findShaderDir(const std::string& override_dir) {
+  if (!override_dir.empty()) return override_dir;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && std::filesystem::is_directory(exe.parent_path() / "shaders", ec)) return exe.parent_path() / "shaders";
+  return OPENSF_SHADER_SOURCE_DIR;
+}
+
+ParamSet initialParams(const Options& options) {
+  ParamSet params;
+  if (!options.preset.empty()) loadPreset(options.preset, params);
+  ParamTable table(params);
+  for (const std::string& assignment : options.sets) table.setFromText(assignment);
+  // Scripted runs must be deterministic: nothing moves unless a line says so.
+  if (options.paused || !options.script.empty() || !options.screenshot.empty()) params.playback.pause = true;
+  return params;
+}
+
+// The script that --screenshot FILE --frames N stands for: frames 0..N-1
+// are processed one by one (not by wall clock), then the window is saved.
+std::string screenshotScript(const Options& options) {
+  std::string text;
+  if (options.frames > 1) text += "step " + std::to_string(options.frames - 1) + "\n";
+  text += "wait 3\nscreenshot " + options.screenshot + "\nquit\n";
+  return text;
+}
+
+class StateFile {
+ public:
+  explicit StateFile(std::filesystem::path file) : file_(std::move(file)) {}
+  // Rewritten when what it reports changes; for tests that drive the window.
+  void update(const SessionStatus& status) {
+    if (file_.empty()) return;
+    nlohmann::json state = {{"source", status.source_name}, {"frame", status.frame_index},
+                            {"playing", status.playing},    {"frames_processed", status.frames_processed},
+                            {"error", status.error}};
+    const std::string text = state.dump() + "\n";
+    if (text == last_) return;
+    writeFileAtomically(file_, text);
+    last_ = text;
+  }
+
+ private:
+  std::filesystem::path file_;
+  std::string last_;
+};
+
+class ScreenshotRequest final : public ScriptHost {
+ public:
+  void requestScreenshot(const std::filesystem::path& file) override { file_ = file; }
+  std::optional<std::filesystem::path> take() {
+    auto file = std::move(file_);
+    file_.reset();
+    return file;
+  }
+
+ private:
+  std::optional<std::filesystem::path> file_;
+};
+
+class FrameTimer {
+ public:
+  void add(double ms) {
+    recent_.push_back(ms);
+    if (recent_.size() > 60) recent_.erase(recent_.begin());
+  }
+  double meanMs() const {
+    return recent_.empty() ? 0.0 : std::accumulate(recent_.begin(), recent_.end(), 0.0) / static_cast<double>(recent_.size());
+  }
+
+ private:
+  std::vector<double> recent_;
+};
+
+void printMeasurement(std::vector<double> ms, int width, int height) {
+  std::sort(ms.begin(), ms.end());
+  const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+  std::printf("ui frame time over %zu frames at %dx%d, all panels open: mean %.2f ms, median %.2f ms, "
+              "p95 %.2f ms, max %.2f ms\n",
+              ms.size(), width, height, mean, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back());
+}
+
+int runWorkbench(const Options& options) {
+  const auto [width, height] = parseSize(options.size);
+  std::optional<ScriptRunner> script;
+  if (!options.script.empty() && !options.screenshot.empty())
+    throw Error("--script and --screenshot do not combine: put 'screenshot FILE' in the script");
+  if (!options.script.empty()) script.emplace(loadScript(options.script), options.script);
+  if (!options.screenshot.empty()) script.emplace(parseScript(screenshotScript(options), "--screenshot"), "--screenshot");
+
+  TrackingSession session(initialParams(options));
+  ui::Workbench workbench(session, findShaderDir(options.shaders));
+  const std::filesystem::path config = ui::userConfigDir();
+  const bool measuring = options.measure_frames > 0;
+  ui::AppWindow window(width, height, "OpenSF Workbench", config.empty() ? config : config / "workbench.ini",
+                       [&](int key, int mods) { workbench.queueKey(key, mods); }, !measuring);
+  workbench.installSettingsHandler();
+  if (config.empty()) workbench.statusLine().show("no config folder (HOME unset): the layout is not saved");
+  // The script's first 'open' would replace this one; open it anyway so
+  // a script can start with a step.
+  session.post(command::Open{options.source});
+  if (measuring) {
+    workbench.showAllPanels();
+    session.post(command::SetRepeat{true});
+    session.post(command::Play{});
+  }
+
+  ScreenshotRequest screenshots;
+  StateFile state(options.state_file);
+  FrameTimer timer;
+  std::vector<double> measured;
+  int frame = 0;
+  int exit_code = 0;
+  while (!window.shouldClose() && !workbench.quitRequested()) {
+    const auto start = std::chrono::steady_clock::now();
+    window.beginFrame();
+    workbench.drawFrame(timer.meanMs());
+    window.render();
+    if (auto file = screenshots.take()) ui::saveWindowScreenshot(*file, window.framebufferWidth(), window.framebufferHeight());
+    window.swap();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    timer.add(ms);
+    state.update(session.status());
+    ++frame;
+
+    if (script) {
+      script->update(session, screenshots);
+      if (script->failed()) {
+        std::fprintf(stderr, "opensf-workbench: %s\n", script->failure().c_str());
+        exit_code = 1;
+        break;
+      }
+      if (script->quitRequested()) break;
+    }
+    if (measuring) {
+      if (frame > 20) measured.push_back(ms);  // the first frames build fonts and layout
+      if (static_cast<int>(measured.size()) >= options.measure_frames) {
+        printMeasurement(measured, width, height);
+        break;
+      }
+    } else if (ms < kIdleFrameSeconds * 1000.0) {
+      // No vsync under Xvfb: do not spin a core drawing identical frames.
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(kIdleFrameSeconds * 1000.0 - ms));
+    }
+  }
+  state.update(session.status());
+  if (options.list_windows)
+    for (const std::string& title : ui::Workbench::drawnWindowTitles()) std::printf("window: %s\n", title.c_str());
+  return exit_code;
+}
+
+}  // namespace
+}  // namespace opensf
+
+int main(int argc, char** argv) {
+  opensf::Options options;
+  CLI::App app{"OpenSF Workbench: tune and watch skeleton tracking on a depth source"};
+  app.add_option("source", options.source,
+                 "a recording folder, a depth .png, FILE.oni, openni[:URI], freenect[:N] or synthetic[:CLIP] "
+                 "(default: synthetic:demo)");
+  app.add_option("--preset", options.preset, "start with the parameters of this JSON preset")->check(CLI::ExistingFile);
+  app.add_option("--set", options.sets, "key=value: set a parameter (repeatable, after --preset)");
+  auto* screenshot = app.add_option("--screenshot", options.screenshot,
+                                    "process --frames frames one by one, save the window as this PNG and exit");
+  app.add_option("--frames", options.frames, "frames to process before --screenshot (default 1)")
+      ->needs(screenshot)
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--script", options.script, "run this command script (see docs/user-guide.md)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--size", options.size, "window size WIDTHxHEIGHT (default 1280x800)");
+  app.add_option("--shaders", options.shaders, "the GLSL folder (default: shaders/ beside the binary)");
+  app.add_option("--state-file", options.state_file, "keep the frame index and play state in this JSON file");
+  app.add_option("--measure-frames", options.measure_frames,
+                 "open every panel, play, time this many UI frames, print the statistics and exit")
+      ->check(CLI::Range(1, 100000));
+  app.add_flag("--list-windows", options.list_windows, "print the windows of the last frame at exit");
+  app.add_flag("--paused", options.paused, "open the source paused");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return opensf::runWorkbench(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "opensf-workbench: %s\n", e.what());
+    return 1;
+  }
+}

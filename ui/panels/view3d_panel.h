@@ -1,0 +1,62 @@
+#pragma once
+// The current depth frame as a point cloud, with the camera frustum and a
+// reference floor grid, rendered into an offscreen framebuffer and shown
+// inside the window. Left drag orbits, right/middle drag pans, the wheel
+// zooms; "Reset view" (key F) looks at the cloud from beside the camera.
+#include <memory>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "ui/gl/gl_objects.h"
+#include "ui/gl/shader_program.h"
+#include "ui/panel.h"
+
+namespace opensf::ui {
+
+struct OrbitCamera {
+  glm::vec3 target{0.0f, 0.0f, 2.5f};  // camera coordinates of the depth sensor, metres
+  float yaw = 0.6f;                     // radians around the vertical axis
+  float pitch = 0.35f;                  // radians above the horizontal
+  float distance = 3.0f;                // metres from target
+
+  glm::mat4 view() const;
+};
+
+class View3DPanel final : public Panel {
+ public:
+  View3DPanel();
+  // Aims at the current cloud (or the default view when there is none).
+  void resetView() { reset_requested_ = true; }
+
+ protected:
+  void drawContents(UiContext& ctx) override;
+
+ private:
+  void loadShaders(UiContext& ctx);
+  void updateCloud(const std::shared_ptr<const FrameResult>& result);
+  void updateFrustum(const CameraIntrinsics& camera);
+  void handleMouse(ImVec2 size);
+  void render(int width, int height);
+  void fitView();
+
+  bool shaders_loaded_ = false;
+  ShaderProgram points_program_;
+  ShaderProgram lines_program_;
+  Framebuffer target_;
+  VertexBuffer cloud_;
+  VertexBuffer grid_;
+  VertexBuffer frustum_;
+  std::shared_ptr<const FrameResult> shown_;
+  glm::vec3 cloud_centre_{0.0f, 0.0f, 2.5f};
+  float cloud_radius_ = 1.0f;
+  float near_m_ = 0.5f;  // colour range: the cloud's own depth range, like the depth view's "Fit range"
+  float far_m_ = 4.0f;
+  OrbitCamera camera_;
+  bool reset_requested_ = false;
+  int pixel_step_ = 2;
+  float point_size_ = 2.0f;
+};
+
+}  // namespace opensf::ui
