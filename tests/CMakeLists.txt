@@ -34,3 +34,14 @@ if(OPENSF_BUILD_BENCH)
   target_link_libraries(opensf_bench PRIVATE opensf_core benchmark::benchmark_main opensf_warnings)
 endif()
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:opensf> ${OPENSF_SHARED_DIR})
+
+# GUI tests: the workbench under X (./dev test provides Xvfb). Each script
+# exits 77 (skipped, with the reason) without a display or the real frames.
+add_executable(png_stats gui/png_stats.cpp)
+target_link_libraries(png_stats PRIVATE opensf::opencv opensf_warnings)
+foreach(gui_test smoke script keys robustness)
+  add_test(NAME gui.${gui_test}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gui/${gui_test}_test.sh
+            $<TARGET_FILE:opensf-workbench> ${OPENSF_SHARED_DIR} $<TARGET_FILE:png_stats>)
+  set_tests_properties(gui.${gui_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()

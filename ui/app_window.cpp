@@ -70,7 +70,14 @@ AppWindow::~AppWindow() {
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();  // writes the .ini
   glfwDestroyWindow(window_);
+#ifndef __SANITIZE_ADDRESS__
   glfwTerminate();
+#else
+  // glfwTerminate() closes the X display, and with it Mesa unloads its
+  // driver; LeakSanitizer then sees the driver's blocks with stacks into an
+  // unmapped module, which no suppression can name. Keeping it loaded in
+  // sanitizer builds lets tests/lsan.supp name Mesa instead.
+#endif
 }
 
 void AppWindow::keyCallback(GLFWwindow* window, int key, int, int action, int mods) {

@@ -1,6 +1,7 @@
 #pragma once
 // What every panel sees during one UI frame: the session to post commands
 // to, and this frame's snapshots (taken once, so all panels agree).
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -13,7 +14,9 @@ namespace opensf::ui {
 // The one-line message at the bottom of the window (key feedback, notes).
 class StatusLine {
  public:
+  // Errors also go to stderr, so a run under a script or a test logs them.
   void show(std::string text, bool is_error = false) {
+    if (is_error) std::fprintf(stderr, "opensf-workbench: %s\n", text.c_str());
     text_ = std::move(text);
     is_error_ = is_error;
   }
