@@ -43,5 +43,7 @@ foreach(gui_test smoke script keys robustness)
   add_test(NAME gui.${gui_test}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gui/${gui_test}_test.sh
             $<TARGET_FILE:opensf-workbench> ${OPENSF_SHARED_DIR} $<TARGET_FILE:png_stats>)
-  set_tests_properties(gui.${gui_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # One display for all of them: a window that opens takes the keyboard focus,
+  # so they never overlap (the key test would type into another window).
+  set_tests_properties(gui.${gui_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK x_display)
 endforeach()
