@@ -161,7 +161,7 @@ int runWorkbench(const Options& options) {
   if (measuring) {
     workbench.showAllPanels();
     session.post(command::SetRepeat{true});
-    session.post(command::Play{});
+    if (!options.paused) session.post(command::Play{});
   }
 
   ScreenshotRequest screenshots;
@@ -230,7 +230,7 @@ int main(int argc, char** argv) {
   app.add_option("--shaders", options.shaders, "the GLSL folder (default: shaders/ beside the binary)");
   app.add_option("--state-file", options.state_file, "keep the frame index and play state in this JSON file");
   app.add_option("--measure-frames", options.measure_frames,
-                 "open every panel, play, time this many UI frames, print the statistics and exit")
+                 "open every panel, play (unless --paused), time this many UI frames, print the statistics and exit")
       ->check(CLI::Range(1, 100000));
   app.add_flag("--list-windows", options.list_windows, "print the windows of the last frame at exit");
   app.add_flag("--paused", options.paused, "open the source paused");

@@ -123,10 +123,10 @@ void ParametersPanel::drawEntry(UiContext& ctx, const ParamEntry& entry, const P
   ImGui::TableNextColumn();
   const std::string label = displayLabel(spec);
   // Wrapped, so "(not yet used)" stays readable in a narrow column.
+  // A changed value is highlighted even before its stage uses it.
   const bool coloured = !spec.implemented || differs;
   if (coloured)
-    ImGui::PushStyleColor(ImGuiCol_Text, spec.implemented ? kChangedColor
-                                                          : ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::PushStyleColor(ImGuiCol_Text, differs ? kChangedColor : ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   ImGui::TextWrapped("%s%s", label.c_str(), spec.implemented ? "" : " (not yet used)");
   if (coloured) ImGui::PopStyleColor();
   if (ImGui::IsItemHovered()) drawTooltip(spec, default_value);

@@ -63,7 +63,7 @@ void View3DPanel::drawContents(UiContext& ctx) {
   if (ImGui::SmallButton("Reset view")) resetView();
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90);
-  ImGui::SliderFloat("point size", &point_size_, 1.0f, 6.0f, "%.0f px");
+  if (ImGui::SliderFloat("point size", &point_size_, 1.0f, 6.0f, "%.0f px")) dirty_ = true;
   ImGui::SameLine();
   ImGui::TextDisabled("drag: orbit | right drag: pan | wheel: zoom");
 
@@ -73,7 +73,8 @@ void View3DPanel::drawContents(UiContext& ctx) {
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const int width = std::max(16, static_cast<int>(avail.x));
   const int height = std::max(16, static_cast<int>(avail.y));
-  render(width, height);
+  // Software GL makes every redraw count: only when something changed.
+  if (dirty_ || width != target_.width() || height != target_.height()) render(width, height);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton("##view", ImVec2(static_cast<float>(width), static_cast<float>(height)),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
@@ -109,6 +110,7 @@ void View3DPanel::updateCloud(const std::shared_ptr<const FrameResult>& result) 
     if (!shown_) reset_requested_ = true;  // first frame: aim at it
   }
   shown_ = result;
+  dirty_ = true;
 }
 
 void View3DPanel::updateFrustum(const CameraIntrinsics& camera) {
@@ -135,6 +137,7 @@ void View3DPanel::updateFrustum(const CameraIntrinsics& camera) {
 
 void View3DPanel::fitView() {
   reset_requested_ = false;
+  dirty_ = true;
   camera_ = OrbitCamera{};
   if (shown_) {
     camera_.target = cloud_centre_;
@@ -144,7 +147,8 @@ void View3DPanel::fitView() {
 
 void View3DPanel::handleMouse(ImVec2 size) {
   const ImGuiIO& io = ImGui::GetIO();
-  if (ImGui::IsItemActive()) {
+  if (ImGui::IsItemActive() && (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
+    dirty_ = true;
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       camera_.yaw += io.MouseDelta.x * 0.01f;
       camera_.pitch = std::clamp(camera_.pitch + io.MouseDelta.y * 0.01f, -1.5f, 1.5f);
@@ -158,6 +162,7 @@ void View3DPanel::handleMouse(ImVec2 size) {
       camera_.target += glm::vec3(move_world.x, -move_world.y, -move_world.z);  // back to sensor coordinates
     }
   }
+  if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f) dirty_ = true;
   if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f)
     camera_.distance = std::clamp(camera_.distance * std::pow(0.9f, io.MouseWheel), 0.2f, 50.0f);
 }

@@ -55,6 +55,7 @@ class View3DPanel final : public Panel {
   float far_m_ = 4.0f;
   OrbitCamera camera_;
   bool reset_requested_ = false;
+  bool dirty_ = true;  // the framebuffer is out of date
   int pixel_step_ = 2;
   float point_size_ = 2.0f;
 };
