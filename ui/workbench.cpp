@@ -36,7 +36,21 @@ Workbench::Workbench(TrackingSession& session, std::filesystem::path shader_dir)
   panels_.push_back(std::make_unique<PlaybackBar>());
 }
 
-Workbench::~Workbench() = default;
+// Saves the layout while the panels' visibility can still be written, then
+// takes the .ini section out of ImGui: the window (and ImGui) outlive this.
+Workbench::~Workbench() {
+  if (ImGui::GetCurrentContext() == nullptr) return;
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.IniFilename != nullptr && ImGui::GetCurrentContext()->SettingsLoaded)
+    ImGui::SaveIniSettingsToDisk(io.IniFilename);
+  io.IniFilename = nullptr;
+  auto& handlers = ImGui::GetCurrentContext()->SettingsHandlers;
+  for (int i = 0; i < handlers.Size; ++i)
+    if (handlers[i].UserData == this) {
+      handlers.erase(handlers.Data + i);
+      break;
+    }
+}
 
 void Workbench::installSettingsHandler() {
   ImGuiSettingsHandler handler;

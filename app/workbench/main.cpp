@@ -148,11 +148,18 @@ int runWorkbench(const Options& options) {
   if (!options.screenshot.empty()) script.emplace(parseScript(screenshotScript(options), "--screenshot"), "--screenshot");
 
   TrackingSession session(initialParams(options));
-  ui::Workbench workbench(session, findShaderDir(options.shaders));
   const std::filesystem::path config = ui::userConfigDir();
   const bool measuring = options.measure_frames > 0;
+  // The window (GL context, ImGui) outlives the workbench, whose panels own
+  // GL objects; keys reach the workbench once it exists.
+  ui::Workbench* key_target = nullptr;
   ui::AppWindow window(width, height, "OpenSF Workbench", config.empty() ? config : config / "workbench.ini",
-                       [&](int key, int mods) { workbench.queueKey(key, mods); }, !measuring);
+                       [&key_target](int key, int mods) {
+                         if (key_target != nullptr) key_target->queueKey(key, mods);
+                       },
+                       !measuring);
+  ui::Workbench workbench(session, findShaderDir(options.shaders));
+  key_target = &workbench;
   workbench.installSettingsHandler();
   if (config.empty()) workbench.statusLine().show("no config folder (HOME unset): the layout is not saved");
   // The script's first 'open' would replace this one; open it anyway so
@@ -205,6 +212,7 @@ int runWorkbench(const Options& options) {
   state.update(session.status());
   if (options.list_windows)
     for (const std::string& title : ui::Workbench::drawnWindowTitles()) std::printf("window: %s\n", title.c_str());
+  key_target = nullptr;
   return exit_code;
 }
 

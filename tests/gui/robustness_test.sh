@@ -15,4 +15,15 @@ mkdir -p "$TMP/no-shaders"
   || fail "missing shaders: exit status $? ($(cat "$TMP/err"))"
 check_png "$TMP/noshader.png" 800 600
 grep -q "no-shaders/fullscreen.vert is missing" "$TMP/err" || fail "missing shader not named: $(cat "$TMP/err")"
+
+# The layout lives in the user's config dir: a panel hidden there stays
+# hidden, and the file is rewritten with it at exit.
+mkdir -p "$XDG_CONFIG_HOME/opensf"
+printf '[OpenSF][Panels]\nHelp=0\n' >"$XDG_CONFIG_HOME/opensf/workbench.ini"
+"$WORKBENCH" --screenshot "$TMP/layout.png" --size 800x600 --list-windows >"$TMP/out" 2>"$TMP/err" \
+  || fail "layout: exit status $? ($(cat "$TMP/err"))"
+grep -qx "window: Help" "$TMP/out" && fail "Help was hidden in the saved layout but drawn"
+grep -qx "window: Depth" "$TMP/out" || fail "Depth not drawn: $(cat "$TMP/out")"
+grep -qx "Help=0" "$XDG_CONFIG_HOME/opensf/workbench.ini" || fail "layout not saved: $(cat "$XDG_CONFIG_HOME/opensf/workbench.ini")"
+[ -e workbench.ini ] || [ -e imgui.ini ] && fail "a layout file was written to the working directory"
 finish
