@@ -21,6 +21,7 @@
 #include "core/util/error.h"
 #include "core/util/file_util.h"
 #include "ui/app_window.h"
+#include "ui/gl/gl.h"
 #include "ui/gl/screenshot.h"
 #include "ui/workbench.h"
 
@@ -134,9 +135,11 @@ class FrameTimer {
 void printMeasurement(std::vector<double> ms, int width, int height) {
   std::sort(ms.begin(), ms.end());
   const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   std::printf("ui frame time over %zu frames at %dx%d, all panels open: mean %.2f ms, median %.2f ms, "
-              "p95 %.2f ms, max %.2f ms\n",
-              ms.size(), width, height, mean, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back());
+              "p95 %.2f ms, max %.2f ms (OpenGL renderer: %s)\n",
+              ms.size(), width, height, mean, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back(),
+              renderer != nullptr ? renderer : "unknown");
 }
 
 int runWorkbench(const Options& options) {
