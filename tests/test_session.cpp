@@ -111,6 +111,35 @@ TEST(TrackingSession, PacesPlaybackByTimestamps) {
   EXPECT_GT(seconds, 0.17);  // 3 / 30 / 0.5 = 0.2 s
 }
 
+TEST(TrackingSession, RepeatStartsAgainAtTheFirstFrame) {
+  test::TempDir dir("session");
+  TrackingSession session(pausedParams());
+  run(session, command::Open{writeRecording(dir, 3).string()});
+  run(session, command::SetSpeed{0});
+  run(session, command::SetRepeat{true});
+  run(session, command::Play{});
+  for (int i = 0; i < 1000 && session.status().frames_processed < 8; ++i) std::this_thread::sleep_for(2ms);
+  const SessionStatus status = run(session, command::Pause{});
+  EXPECT_GE(status.frames_processed, 8u);  // 3 frames, wrapped at least twice
+  EXPECT_FALSE(status.playing);
+  EXPECT_TRUE(session.params().playback.repeat);
+}
+
+TEST(TrackingSession, SteppingBackGivesTheFirstPassResult) {
+  test::TempDir dir("session");
+  TrackingSession session(pausedParams());
+  run(session, command::Open{writeRecording(dir, 5).string()});
+  run(session, command::Step{2});
+  const auto first = session.latestResult();
+  run(session, command::Step{2});
+  run(session, command::Step{-2});
+  const auto again = session.latestResult();
+  ASSERT_NE(first, again);  // a new snapshot, not the old one
+  EXPECT_EQ(again->index, 2);
+  EXPECT_EQ(again->valid_pixels, first->valid_pixels);
+  EXPECT_EQ(cv::countNonZero(again->depth != first->depth), 0);
+}
+
 TEST(Script, ABadLineNamesItsNumber) {
   try {
     parseScript("open x\n# fine\nstep 2\nfly away\n", "t.script");
