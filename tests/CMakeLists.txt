@@ -15,6 +15,7 @@ add_executable(opensf_tests
   test_geodesic.cpp
   test_features.cpp
   test_tracker.cpp
+  test_session.cpp
   test_support.cpp
   test_synthetic.cpp
 )
@@ -56,3 +57,16 @@ add_test(NAME devices.fakenect COMMAND opensf_device_tests --gtest_filter=Fakene
 set(OPENSF_LSAN "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 set_tests_properties(devices.openni cli.end_to_end PROPERTIES ENVIRONMENT "${OPENSF_LSAN}")
 set_tests_properties(devices.fakenect PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${FREENECT_LIBDIR}/fakenect;${OPENSF_LSAN}")
+
+# GUI tests: the workbench under X (./dev test provides Xvfb). Each script
+# exits 77 (skipped, with the reason) without a display or the real frames.
+add_executable(png_stats gui/png_stats.cpp)
+target_link_libraries(png_stats PRIVATE opensf::opencv opensf_warnings)
+foreach(gui_test smoke script keys robustness)
+  add_test(NAME gui.${gui_test}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gui/${gui_test}_test.sh
+            $<TARGET_FILE:opensf-workbench> ${OPENSF_SHARED_DIR} $<TARGET_FILE:png_stats>)
+  # One display for all of them: a window that opens takes the keyboard focus,
+  # so they never overlap (the key test would type into another window).
+  set_tests_properties(gui.${gui_test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK x_display)
+endforeach()

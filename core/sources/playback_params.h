@@ -3,7 +3,8 @@
 
 namespace opensf {
 
-// Playback of recorded sources (the manual's InputPlayerONI setters).
+// Playback of recorded sources (the manual's InputPlayerONI setters), used by
+// the workbench's TrackingSession.
 struct PlaybackParams {
   double speed = 1.0;
   bool repeat = false;
