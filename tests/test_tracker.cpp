@@ -63,6 +63,23 @@ TEST(Tracker, GlobalAssignmentWhereGreedySwapsOrLosesATrack) {
   EXPECT_EQ(out.size(), 2u);  // no new ids, nothing extrapolated
 }
 
+// Features that stand still, with the jitter a real map has, keep their ids:
+// each track is corrected from its own prediction (one cv::KalmanFilter
+// serves every track, and correct() reads statePre).
+TEST(Tracker, StillFeaturesKeepTheirIdsForever) {
+  FeatureTracker tracker;
+  std::vector<Track> out;
+  std::vector<int> ids;
+  for (int frame = 0; frame < 40; ++frame) {
+    const float jitter = (frame % 3 - 1) * 0.02f;
+    tracker.process(featuresAt({-0.6f + jitter, 0.0f - jitter, 0.6f + jitter}), kCamera, out);
+    const std::vector<int> now = {idNear(out, -0.6f + jitter), idNear(out, 0.0f - jitter), idNear(out, 0.6f + jitter)};
+    if (frame == 0) ids = now;
+    EXPECT_EQ(now, ids) << "frame " << frame;
+    EXPECT_EQ(out.size(), 3u) << "frame " << frame;
+  }
+}
+
 TEST(Tracker, LostTrackIsExtrapolatedThenRemovedOrPickedUp) {
   TrackingParams p;
   p.lifespan = 3;

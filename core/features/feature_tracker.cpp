@@ -23,8 +23,13 @@ void FeatureTracker::setParams(const Params& params) {
 }
 
 void FeatureTracker::load(const Track& t) {
+  // One filter serves every track. correct() starts from statePre and
+  // errorCovPre, so they are loaded too: otherwise a track would be
+  // corrected from the prediction of whichever track was predicted last.
   std::memcpy(kf_.statePost.ptr<float>(0), t.kf_state.data(), sizeof(t.kf_state));
   std::memcpy(kf_.errorCovPost.ptr<float>(0), t.kf_cov.data(), sizeof(t.kf_cov));
+  kf_.statePost.copyTo(kf_.statePre);
+  kf_.errorCovPost.copyTo(kf_.errorCovPre);
 }
 
 void FeatureTracker::store(Track& t) const {
@@ -106,9 +111,13 @@ void FeatureTracker::process(const FeatureSet& features, const CameraIntrinsics&
       ++t.measured_frames;
       t.lost_frames = 0;
     } else {
+      // A lost track moves on by its velocity once, then holds there (as the
+      // 2012 code holds lost tracks): a velocity carried over ten frames
+      // throws the track metres off the body.
       t.state = TrackState::Extrapolated;
       t.feature = -1;
       ++t.lost_frames;
+      for (int i = 3; i < 6; ++i) t.kf_state[static_cast<std::size_t>(i)] = 0.0f;
     }
   }
   // Tracks lost for longer than their lifespan end here.
