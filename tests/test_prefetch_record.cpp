@@ -182,6 +182,23 @@ TEST(BackgroundRecorder, NeverBlocksAndCountsWhatItDrops) {
   EXPECT_EQ(source.info().frame_count, stats.written);
 }
 
+TEST(BackgroundRecorder, WaitingRecordKeepsEveryFrameOfASlowDisk) {
+  test::TempDir dir;
+  BackgroundRecorder recorder(dir / "rec", {"test", CameraIntrinsics::kinectV1(640, 480), 30.0, nullptr}, 1);
+  cv::Mat1w noise(480, 640);
+  cv::randu(noise, 0, 65535);
+  for (int i = 0; i < 12; ++i) {
+    Frame f;
+    f.index = i;
+    f.timestamp = i / 30.0;
+    f.depth = noise;
+    recorder.recordWaiting(f);
+  }
+  const auto stats = recorder.stop();
+  EXPECT_EQ(stats.written, 12);
+  EXPECT_EQ(stats.dropped, 0);
+}
+
 // A disk that fills up (simulated with a file-size limit) stops the recording
 // with a message and keeps every frame written before it.
 TEST(BackgroundRecorder, AFullDiskStopsTheRecordingAndKeepsWhatWasWritten) {

@@ -70,7 +70,9 @@ void addCommandRecord(CLI::App& app) {
       while (!done(count)) {
         auto frame = prefetcher.next();
         if (!frame) break;
-        recorder.record(*frame);
+        // A recording is copied whole; a live camera is never held up by the disk.
+        if (info.frame_count >= 0) recorder.recordWaiting(*frame);
+        else recorder.record(*frame);
         ++count;
       }
     } catch (const Error& e) {

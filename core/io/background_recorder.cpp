@@ -12,8 +12,10 @@ BackgroundRecorder::BackgroundRecorder(const std::filesystem::path& folder, Reco
 
 BackgroundRecorder::~BackgroundRecorder() { stop(); }
 
-void BackgroundRecorder::record(const Frame& frame) {
-  // A deep copy: the caller may reuse its buffers for the next frame.
+namespace {
+
+// A deep copy: the caller may reuse its buffers for the next frame.
+Frame deepCopy(const Frame& frame) {
   Frame copy;
   copy.depth = frame.depth.clone();
   copy.color = frame.color.clone();
@@ -21,9 +23,31 @@ void BackgroundRecorder::record(const Frame& frame) {
   copy.timestamp = frame.timestamp;
   copy.truth = frame.truth;
   if (copy.truth) copy.truth->person_mask = copy.truth->person_mask.clone();
+  return copy;
+}
+
+}  // namespace
+
+void BackgroundRecorder::record(const Frame& frame) {
+  Frame copy = deepCopy(frame);
   std::lock_guard lock(mutex_);
   ++stats_.offered;
   if (!stats_.error.empty() || !queue_.tryPush(copy)) ++stats_.dropped;
+}
+
+void BackgroundRecorder::recordWaiting(const Frame& frame) {
+  {
+    std::lock_guard lock(mutex_);
+    ++stats_.offered;
+    if (!stats_.error.empty()) {
+      ++stats_.dropped;
+      return;
+    }
+  }
+  if (!queue_.push(deepCopy(frame))) {
+    std::lock_guard lock(mutex_);
+    ++stats_.dropped;
+  }
 }
 
 void BackgroundRecorder::run() {

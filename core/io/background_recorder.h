@@ -30,8 +30,12 @@ class BackgroundRecorder {
   BackgroundRecorder(const BackgroundRecorder&) = delete;
   BackgroundRecorder& operator=(const BackgroundRecorder&) = delete;
 
-  // Queues a copy of the frame; never blocks.
+  // Queues a copy of the frame; never blocks (a live source: a frame the
+  // writer has no room for is dropped and counted).
   void record(const Frame& frame);
+  // Queues a copy, waiting for room: for recorded sources, where the reader
+  // can wait for the disk and every frame must arrive.
+  void recordWaiting(const Frame& frame);
   // Writes what is queued, closes the recording and returns the final counts.
   Stats stop();
   Stats stats() const;
