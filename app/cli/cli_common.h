@@ -1,11 +1,13 @@
 #pragma once
 // What the subcommands share: the --preset/--set options and opening a source.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "core/pipeline/frame_result.h"
 #include "core/pipeline/param_set.h"
 #include "core/sources/source.h"
 
@@ -18,6 +20,12 @@ struct ParamOptions {
   // Defaults, then the preset, then each --set in order; throws Error.
   ParamSet resolve() const;
 };
+
+// Tracks `source` frame by frame (at most `frames`, -1 for all), reading the
+// next frame on the capture thread; a recording is tracked as fast as
+// possible, every frame. Returns the number of frames tracked.
+long long trackFrames(Source& source, const ParamSet& params, long long frames,
+                      const std::function<void(const FrameResult&)>& each);
 
 void addCommandParams(CLI::App& app);
 void addCommandInfo(CLI::App& app);

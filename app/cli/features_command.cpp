@@ -2,7 +2,6 @@
 #include <fstream>
 
 #include "cli/cli_common.h"
-#include "core/pipeline/pipeline.h"
 #include "core/sources/source_factory.h"
 #include "core/util/error.h"
 
@@ -24,13 +23,9 @@ void addCommandFeatures(CLI::App& app) {
     std::ofstream csv(*out);
     if (!csv) throw Error("cannot write '" + *out + "': check the folder exists and is writable");
     csv << "frame,track_id,x_px,y_px,X_m,Y_m,Z_m,geodesic_m,state,label\n";
-    Pipeline pipeline(params, source->info().intrinsics);
-    Frame frame;
-    FrameResult result;
-    long long done = 0, rows = 0;
+    long long rows = 0;
     char line[256];
-    while ((*frames < 0 || done < *frames) && source->read(frame)) {
-      pipeline.process(frame, result);
+    const long long done = trackFrames(*source, params, *frames, [&](const FrameResult& result) {
       for (const Track& t : result.tracks) {
         std::snprintf(line, sizeof line, "%lld,%d,%.2f,%.2f,%.4f,%.4f,%.4f,%.4f,%s,\n",
                       static_cast<long long>(result.index), t.id, t.pixel.x, t.pixel.y, t.position.x(),
@@ -39,8 +34,7 @@ void addCommandFeatures(CLI::App& app) {
         csv << line;
         ++rows;
       }
-      ++done;
-    }
+    });
     csv.flush();
     if (!csv) throw Error("writing '" + *out + "' failed (disk full?)");
     std::printf("%lld frames, %lld feature rows written to %s\n", done, rows, out->c_str());

@@ -2,8 +2,6 @@
 #include <iostream>
 
 #include "cli/cli_common.h"
-#include "core/pipeline/pipeline.h"
-#include "core/sources/prefetcher.h"
 #include "core/sources/source_factory.h"
 
 namespace opensf::cli {
@@ -19,24 +17,12 @@ void addCommandTrack(CLI::App& app) {
   cmd->callback([input, frames, options] {
     const ParamSet params = options->resolve();
     const auto source = openSource(*input, params);
-    Pipeline pipeline(params, source->info().intrinsics);
-    // The next frame is read while this one is tracked; a recording is
-    // tracked as fast as possible, every frame.
-    PlaybackParams playback = params.playback;
-    if (source->seekable()) playback.speed = 0;
-    Prefetcher prefetcher(*source, playback);
-    FrameResult result;
-    long long done = 0;
-    while (*frames < 0 || done < *frames) {
-      const auto frame = prefetcher.next();
-      if (!frame) break;
-      pipeline.process(*frame, result);
+    trackFrames(*source, params, *frames, [](const FrameResult& result) {
       std::printf("frame %6lld  t=%8.3f s  valid=%6d px  user=%6d px  features=%2zu  tracks=%2zu  total=%.3f ms\n",
                   static_cast<long long>(result.index), result.timestamp, result.valid_pixels,
                   result.segment.user_pixels, result.features.points.size(), result.tracks.size(),
                   result.times.total_ms);
-      ++done;
-    }
+    });
   });
 }
 
