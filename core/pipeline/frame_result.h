@@ -13,6 +13,7 @@
 #include "core/features/feature_detector.h"
 #include "core/features/feature_tracker.h"
 #include "core/features/geodesic_map.h"
+#include "core/fitting/skeleton_result.h"
 #include "core/segmentation/segmenter.h"
 
 namespace opensf {
@@ -38,6 +39,7 @@ struct FrameResult {
   GeodesicMap geodesic;       // distances, islands and paths on the working grid
   FeatureSet features;        // torso and the geodesic extrema
   std::vector<Track> tracks;  // every live track, measured or extrapolated, by id
+  SkeletonResult skeleton;    // the fitted joints and the tracks' labels
   StageTimes times;
 
   // The buffers are reused frame to frame; a copy that must outlive the next
