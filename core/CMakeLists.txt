@@ -33,6 +33,12 @@ add_library(opensf_core STATIC
   features/feature_detector.cpp
   features/hungarian.cpp
   features/feature_tracker.cpp
+  fitting/skeleton_model.cpp
+  fitting/track_classifier.cpp
+  fitting/nearest_body_points.cpp
+  fitting/pose_problem.cpp
+  fitting/skeleton_fitter.cpp
+  eval/joint_scoring.cpp
   pipeline/pipeline.cpp
   synthetic/body_model.cpp
   synthetic/motion_clip.cpp
@@ -47,7 +53,7 @@ find_package(Threads REQUIRED)  # the tracking session's thread
 target_include_directories(opensf_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(opensf_core
   PUBLIC opensf::opencv opensf::eigen opensf::json Threads::Threads
-  PRIVATE opensf::openni2 opensf::freenect opensf_warnings)
+  PRIVATE opensf::openni2 opensf::freenect opensf::flann opensf_warnings)
 
 # The core must never depend on the GUI stack.
 get_target_property(_core_libs opensf_core LINK_LIBRARIES)

@@ -18,6 +18,8 @@ add_executable(opensf_tests
   test_session.cpp
   test_support.cpp
   test_synthetic.cpp
+  test_fitting.cpp
+  test_eval.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
 target_compile_definitions(opensf_tests PRIVATE

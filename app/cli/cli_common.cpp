@@ -22,6 +22,10 @@ ParamSet ParamOptions::resolve() const {
   return params;
 }
 
+void applySkeletonOption(const std::string& skeleton, ParamSet& params) {
+  ParamTable(params).setFromText("fitting.skeleton=" + skeleton);
+}
+
 long long trackFrames(Source& source, const ParamSet& params, long long frames,
                       const std::function<void(const FrameResult&)>& each) {
   Pipeline pipeline(params, source.info().intrinsics);

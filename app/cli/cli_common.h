@@ -21,6 +21,9 @@ struct ParamOptions {
   ParamSet resolve() const;
 };
 
+// --skeleton NAME: fitting.skeleton, checked like --set.
+void applySkeletonOption(const std::string& skeleton, ParamSet& params);
+
 // Tracks `source` frame by frame (at most `frames`, -1 for all), reading the
 // next frame on the capture thread; a recording is tracked as fast as
 // possible, every frame. Returns the number of frames tracked.
@@ -35,5 +38,6 @@ void addCommandRecord(CLI::App& app);
 void addCommandDevices(CLI::App& app);
 void addCommandFeatures(CLI::App& app);
 void addCommandSegment(CLI::App& app);
+void addCommandEval(CLI::App& app);
 
 }  // namespace opensf::cli

@@ -34,6 +34,7 @@ Pipeline::Pipeline(const ParamSet& params, const CameraIntrinsics& camera) : cam
 }
 
 void Pipeline::setParams(const ParamSet& params) {
+  fitter_.setParams({params.fitting, params.classifiers});  // first: it throws on an unknown model
   params_ = params;
   segmenter_.setParams({params.background, params.segmentation});
   geodesic_.setParams({params.geodesic});
@@ -44,13 +45,17 @@ void Pipeline::setParams(const ParamSet& params) {
 void Pipeline::reset() {
   segmenter_.reset();
   tracker_.reset();
+  fitter_.reset();
 }
 
-PipelineState Pipeline::saveState() const { return {segmenter_.saveState(), tracker_.saveState()}; }
+PipelineState Pipeline::saveState() const {
+  return {segmenter_.saveState(), tracker_.saveState(), fitter_.saveState()};
+}
 
 void Pipeline::restoreState(const PipelineState& state) {
   segmenter_.restoreState(state.segmenter);
   tracker_.restoreState(state.tracker);
+  fitter_.restoreState(state.fitter);
 }
 
 void Pipeline::process(const Frame& frame, FrameResult& result) {
@@ -88,6 +93,11 @@ void Pipeline::process(const Frame& frame, FrameResult& result) {
   t = Clock::now();
   tracker_.process(result.features, camera_, result.tracks);
   result.times.tracking_ms = millisecondsSince(t);
+
+  t = Clock::now();
+  fitter_.process({frame.depth, result.segment, result.geodesic, result.features, result.tracks, camera_},
+                  result.skeleton);
+  result.times.fitting_ms = millisecondsSince(t);
 
   result.times.total_ms = millisecondsSince(start);
 }

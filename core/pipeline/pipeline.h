@@ -6,6 +6,7 @@
 #include "core/features/feature_detector.h"
 #include "core/features/feature_tracker.h"
 #include "core/features/geodesic_map.h"
+#include "core/fitting/skeleton_fitter.h"
 #include "core/segmentation/segmenter.h"
 #include "core/pipeline/frame_result.h"
 #include "core/pipeline/param_set.h"
@@ -17,6 +18,7 @@ namespace opensf {
 struct PipelineState {
   SegmenterState segmenter;
   TrackerState tracker;
+  FitterState fitter;
 };
 
 class Pipeline {
@@ -40,6 +42,7 @@ class Pipeline {
   GeodesicMapper geodesic_;
   FeatureDetector detector_;
   FeatureTracker tracker_;
+  SkeletonFitter fitter_;
 };
 
 }  // namespace opensf

@@ -55,8 +55,9 @@ struct SegmentationParams {
        .manual = "setMedianBlurSize"},
       &median_blur_size);
     v({.key = "segmentation.contours_factor", .label = "Contours factor",
-       .doc = "Contours shorter than width*height/factor points are ignored; the smaller the "
-              "factor, the bigger a contour must be to count as a user.",
+       .doc = "Contours enclosing less than width*height/factor pixels are ignored (the manual "
+              "counted outline points); the smaller the factor, the bigger a contour must be to "
+              "count as a user.",
        .min = 1, .max = 10000, .step = 10, .manual = "setContoursFactor"},
       &contours_factor);
     v({.key = "segmentation.user", .label = "Tracked user",

@@ -190,20 +190,24 @@ void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment&
   }
 }
 
-bool Segmenter::personSized(const std::vector<cv::Point>& contour, const cv::Mat1w& depth,
-                            const CameraIntrinsics& camera) {
-  // The median depth of the outline (sampled) sizes the component in metres.
+bool Segmenter::personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground,
+                            const cv::Mat1w& depth, const CameraIntrinsics& camera) {
+  // The median depth of the component's own pixels (sampled on a grid over
+  // its box) sizes it in metres. Not the outline's: edge pixels often read
+  // the background behind a thin limb, and a side view is mostly edge.
+  const cv::Rect box = cv::boundingRect(contour);
   scratch_.clear();
-  const std::size_t stride = std::max<std::size_t>(1, contour.size() / 64);
-  for (std::size_t i = 0; i < contour.size(); i += stride) {
-    const std::uint16_t z = depth(contour[i]);
-    if (z != 0) scratch_.push_back(z);
+  const int step = std::max(1, static_cast<int>(std::sqrt(box.area() / 400.0)));
+  for (int y = box.y; y < box.y + box.height; y += step) {
+    const auto* f = foreground.ptr<std::uint8_t>(y);
+    const auto* d = depth.ptr<std::uint16_t>(y);
+    for (int x = box.x; x < box.x + box.width; x += step)
+      if (f[x] && d[x]) scratch_.push_back(d[x]);
   }
   if (scratch_.empty()) return false;
   auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(scratch_.size() / 2);
   std::nth_element(scratch_.begin(), mid, scratch_.end());
   const double z = *mid * 0.001;
-  const cv::Rect box = cv::boundingRect(contour);
   const double width = box.width * z / camera.fx, height = box.height * z / camera.fy;
   return height >= kMinPersonHeight && height <= kMaxPersonHeight && width <= kMaxPersonWidth;
 }
@@ -305,15 +309,18 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
 
   cv::findContours(out.foreground, out.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  const std::size_t min_points =
-      static_cast<std::size_t>(w) * h / static_cast<std::size_t>(std::max(1, params_.segmentation.contours_factor));
+  // The manual ignores contours shorter than W*H/contours_factor points; a
+  // person seen side-on at 3 m has an outline of about that length, so the
+  // minimum applies to the area the contour encloses instead (pixels).
+  const double min_area =
+      static_cast<double>(w) * h / static_cast<double>(std::max(1, params_.segmentation.contours_factor));
   int n = 0;
   is_candidate_.assign(out.contours.size(), 0);
   labels_.create(h, w);
   labels_.setTo(0);
   for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
-    if (contour.size() < min_points || !personSized(contour, depth, camera)) continue;
+    if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera)) continue;
     cv::drawContours(labels_, out.contours, i, cv::Scalar(n + 1), cv::FILLED);
     is_candidate_[static_cast<std::size_t>(i)] = 1;
     candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};

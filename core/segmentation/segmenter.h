@@ -77,7 +77,7 @@ class Segmenter {
   void thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
   void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);
   void findFloor(const cv::Mat1w& depth, FloorPlane& floor);
-  bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1w& depth,
+  bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground, const cv::Mat1w& depth,
                    const CameraIntrinsics& camera);
   void assignIds(int candidates);
   void attachParts(const UserInfo& user, const UserSegment& out);

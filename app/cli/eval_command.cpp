@@ -1,0 +1,157 @@
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_common.h"
+#include "core/eval/joint_scoring.h"
+#include "core/sources/source_factory.h"
+#include "core/synthetic/motion_clip.h"
+#include "core/util/error.h"
+
+namespace opensf::cli {
+namespace {
+
+// Every frame's per-joint error against visible ground truth, for plots.
+void writeErrors(std::ostream& out, const FrameResult& r) {
+  for (const auto& j : r.skeleton.joints) {
+    for (const auto& gt : r.truth->joints) {
+      if (gt.name != j.name || !gt.visible) continue;
+      out << r.index << ',' << j.name << ',' << jointStateName(r.skeleton.fitted ? j.state : JointState::NotTracked)
+          << ',' << (j.position - gt.position).norm() << '\n';
+    }
+  }
+}
+
+EvalSummary evaluate(const std::string& input, const ParamSet& params, long long frames,
+                     std::ostream* errors = nullptr) {
+  const auto source = openSource(input, params);
+  JointScorer scorer;
+  bool any_truth = false;
+  trackFrames(*source, params, frames, [&](const FrameResult& r) {
+    if (!r.truth) return;
+    any_truth = true;
+    scorer.add(r.index, r.skeleton, *r.truth);
+    if (errors) writeErrors(*errors, r);
+  });
+  if (!any_truth)
+    throw Error("'" + input + "' has no ground truth: eval needs a synthetic clip or a recording made from one");
+  return scorer.summary();
+}
+
+nlohmann::json toJson(const JointScore& s) {
+  return {{"joint", s.name}, {"visible_frames", s.visible}, {"detection_rate", s.detectionRate()},
+          {"mean_error_m", s.meanError()}, {"median_error_m", s.medianError()}, {"within_5cm", s.within5()},
+          {"within_10cm", s.within10()}, {"swaps", s.swaps}};
+}
+
+nlohmann::json toJson(const EvalSummary& e) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (const auto& s : e.joints) joints.push_back(toJson(s));
+  return {{"frames", e.frames}, {"frames_with_person", e.frames_with_person},
+          {"first_full_skeleton", e.first_full_skeleton}, {"joints", joints}, {"overall", toJson(e.overall)}};
+}
+
+void printRow(const JointScore& s) {
+  std::printf("%-16s %7d %8.1f%% %8.1f %8.1f %7.1f%% %7.1f%% %6d\n", s.name.c_str(), s.visible,
+              100 * s.detectionRate(), 100 * s.meanError(), 100 * s.medianError(), 100 * s.within5(),
+              100 * s.within10(), s.swaps);
+}
+
+void printHeader(const char* first) {
+  std::printf("%-16s %7s %9s %8s %8s %8s %8s %6s\n", first, "visible", "detected", "mean cm", "med cm", "<5cm",
+              "<10cm", "swaps");
+}
+
+std::string summaryLine(const std::string& input, const EvalSummary& e) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "%s: mean error %.1f cm, median %.1f cm, %.1f%% within 10 cm, %.1f%% detected, %d swaps, "
+                "first full skeleton at frame %d",
+                input.c_str(), 100 * e.overall.meanError(), 100 * e.overall.medianError(), 100 * e.overall.within10(),
+                100 * e.overall.detectionRate(), e.overall.swaps, e.first_full_skeleton);
+  return line;
+}
+
+}  // namespace
+
+void addCommandEval(CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "Score the tracker against a source's ground truth");
+  auto input = std::make_shared<std::string>();
+  auto frames = std::make_shared<long long>(-1);
+  auto skeleton = std::make_shared<std::string>();
+  auto format = std::make_shared<std::string>("text");
+  auto all_clips = std::make_shared<bool>(false);
+  auto errors_file = std::make_shared<std::string>();
+  auto options = std::make_shared<ParamOptions>();
+  cmd->add_option("--input,-i", *input, "a source with ground truth (synthetic:CLIP or a recording of one)");
+  cmd->add_flag("--all-clips", *all_clips, "score every built-in synthetic clip and print a table");
+  cmd->add_option("--frames", *frames, "stop after this many frames (default: all)");
+  cmd->add_option("--skeleton", *skeleton, "upper, lower, full, simple or manipulator (sets fitting.skeleton)");
+  cmd->add_option("--errors", *errors_file, "also write every frame's joint errors to this CSV (--input only)");
+  cmd->add_option("--format", *format, "text or json")->check(CLI::IsMember({"text", "json"}));
+  options->addTo(*cmd);
+  cmd->callback([=] {
+    if (input->empty() == !*all_clips) throw Error("eval: give either --input SOURCE or --all-clips");
+    ParamSet params = options->resolve();
+    if (!skeleton->empty()) applySkeletonOption(*skeleton, params);
+    const bool json = *format == "json";
+    if (!*all_clips) {
+      std::ofstream errors;
+      if (!errors_file->empty()) {
+        errors.open(*errors_file);
+        if (!errors) throw Error("cannot write '" + *errors_file + "'");
+        errors << "frame,joint,state,error_m\n";
+      }
+      const EvalSummary e = evaluate(*input, params, *frames, errors_file->empty() ? nullptr : &errors);
+      if (json) {
+        nlohmann::json doc = toJson(e);
+        doc["input"] = *input;
+        doc["skeleton"] = params.fitting.skeleton;
+        std::cout << doc.dump(1) << "\n";
+        return;
+      }
+      std::printf("skeleton %s, %d frames, %d with a person\n", params.fitting.skeleton.c_str(), e.frames,
+                  e.frames_with_person);
+      printHeader("joint");
+      for (const auto& s : e.joints) printRow(s);
+      printRow(e.overall);
+      std::printf("%s\n", summaryLine(*input, e).c_str());
+      return;
+    }
+    nlohmann::json doc = {{"skeleton", params.fitting.skeleton}, {"clips", nlohmann::json::array()}};
+    JointScore pooled{.name = "all clips"};
+    if (!json) printHeader("clip");
+    for (const auto& clip : syntheticClips()) {
+      const std::string name = "synthetic:" + clip.name;
+      const EvalSummary e = evaluate(name, params, *frames);
+      JointScore row = e.overall;
+      row.name = clip.name;
+      if (json) {
+        nlohmann::json c = toJson(e);
+        c["input"] = name;
+        doc["clips"].push_back(c);
+      } else {
+        printRow(row);
+      }
+      pooled.visible += row.visible;
+      pooled.detected += row.detected;
+      pooled.within_5cm += row.within_5cm;
+      pooled.within_10cm += row.within_10cm;
+      pooled.swaps += row.swaps;
+      pooled.errors.insert(pooled.errors.end(), row.errors.begin(), row.errors.end());
+    }
+    if (json) {
+      doc["overall"] = toJson(pooled);
+      std::cout << doc.dump(1) << "\n";
+      return;
+    }
+    printRow(pooled);
+    std::printf("all clips (%s): mean error %.1f cm, median %.1f cm, %.1f%% within 10 cm, %.1f%% detected, %d swaps\n",
+                params.fitting.skeleton.c_str(), 100 * pooled.meanError(), 100 * pooled.medianError(),
+                100 * pooled.within10(), 100 * pooled.detectionRate(), pooled.swaps);
+  });
+}
+
+}  // namespace opensf::cli

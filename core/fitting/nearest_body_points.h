@@ -1,0 +1,78 @@
+#pragma once
+// Nearest neighbours on the body, through FLANN KD-trees: the user's point
+// cloud (every fitting.nn_depth_step-th pixel of the mask) and the geodesic
+// path of each classified feature (every fitting.nn_geo_step-th pixel, the
+// part nearest the feature after fitting.nn_geo_cutoff_factor cuts off the
+// part toward the centre). Exact search (single KD-tree), so results are
+// deterministic.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/camera/intrinsics.h"
+#include "core/features/feature_detector.h"
+#include "core/features/geodesic_map.h"
+
+namespace opensf {
+
+class PointIndex {
+ public:
+  PointIndex();
+  ~PointIndex();
+  PointIndex(PointIndex&&) noexcept;
+  PointIndex& operator=(PointIndex&&) noexcept;
+
+  void build(std::vector<float>&& xyz, int max_leaf_size);  // xyz packed, 3 per point
+  void clear();
+  bool empty() const { return count_ == 0; }
+  int count() const { return count_; }
+  Eigen::Vector3f point(int i) const { return {xyz_[3 * i], xyz_[3 * i + 1], xyz_[3 * i + 2]}; }
+  // Up to k nearest points to `query`; returns how many were found.
+  int nearest(const Eigen::Vector3f& query, int k, std::vector<int>& indices);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<float> xyz_;
+  int count_ = 0;
+  std::vector<float> dists_;
+};
+
+struct NearestBodyParams {
+  int depth_step = 3;
+  int depth_max_leaf_size = 15;
+  int geo_step = 1;
+  int geo_max_leaf_size = 15;
+  double geo_cutoff_factor = 0.5;
+};
+
+class NearestBodyPoints {
+ public:
+  static constexpr int kNeighbours = 5;
+
+  void setParams(const NearestBodyParams& params) { params_ = params; }
+  void buildCloud(const cv::Mat1w& depth, const cv::Mat1b& user_mask, const CameraIntrinsics& camera);
+  // The path of feature `feature` into slot `slot` (empty when feature < 0).
+  void buildPath(int slot, const FeatureSet& features, int feature, const GeodesicMap& map);
+
+  bool hasCloud() const { return !cloud_.empty(); }
+  bool hasPath(int slot) const { return slot < static_cast<int>(paths_.size()) && !paths_[slot].empty(); }
+  // Mean of the k nearest cloud / path points; false when there are none.
+  bool meanNearestInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& mean);
+  bool meanNearestOnPath(int slot, const Eigen::Vector3f& query, Eigen::Vector3f& mean);
+  // The extrapolators' choices among the k nearest cloud points.
+  bool topmostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point);
+  bool foremostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point);
+
+ private:
+  bool meanNearest(PointIndex& index, const Eigen::Vector3f& query, Eigen::Vector3f& mean);
+
+  NearestBodyParams params_;
+  PointIndex cloud_;
+  std::vector<PointIndex> paths_;
+  std::vector<int> indices_;
+};
+
+}  // namespace opensf

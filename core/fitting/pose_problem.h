@@ -1,0 +1,55 @@
+#pragma once
+// The skeleton energy for fixed targets: the weighted squared 3D distances
+// of joints (or their tips) to their targets, plus a pull toward the last
+// frame's pose that keeps joints without evidence where they were. Both
+// minimisers work on it: the manual's CCD (cyclic coordinate descent, each
+// dof by a line search on the energy, chains from the end effector up to
+// the root) and Levenberg-Marquardt (Eigen's, on the residual vector, with
+// the joint limits folded in by a sine mapping).
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/fitting/skeleton_model.h"
+
+namespace opensf {
+
+struct JointTarget {
+  bool active = false;
+  bool at_tip = false;   // the target is for the joint's tip (an end effector's feature)
+  Eigen::Vector3d point{0, 0, 0};
+  double weight = 0;     // of the squared distance
+};
+
+class PoseProblem {
+ public:
+  explicit PoseProblem(const SkeletonKinematics& kinematics) : kin_(&kinematics) {}
+
+  const SkeletonKinematics& kinematics() const { return *kin_; }
+  std::vector<JointTarget> targets;   // one per model joint
+  PoseVector previous;                // the pull's anchor
+  double angle_pull = 0.005;          // per squared radian
+  double size_pull = 0.5;             // per squared size unit
+  bool optimise_size = true;
+
+  int residualCount() const;
+  void residuals(const PoseVector& pose, Eigen::VectorXd& out) const;
+  double energy(const PoseVector& pose) const;
+
+ private:
+  const SkeletonKinematics* kin_;
+  mutable PosedJoints posed_;
+};
+
+struct MinimiserReport {
+  double energy = 0;
+  int iterations = 0;
+};
+
+// One CCD pass: for each end effector, its chain from the effector up to the
+// root, each dof by a line search; then the size. `pose` stays in limits.
+MinimiserReport minimiseCcd(const PoseProblem& problem, PoseVector& pose, int max_line_steps = 12);
+// Levenberg-Marquardt from `pose`, at most `max_evaluations` residual evaluations.
+MinimiserReport minimiseLm(const PoseProblem& problem, PoseVector& pose, int max_evaluations);
+
+}  // namespace opensf

@@ -1,0 +1,241 @@
+#include "core/fitting/skeleton_fitter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/util/error.h"
+
+namespace opensf {
+namespace {
+
+// Energy weights: features are the strongest evidence, paths next, the body
+// cloud only keeps inner joints inside the body.
+constexpr double kFeatureWeight = 1.0;
+constexpr double kExtrapolatedWeight = 0.5;
+constexpr double kPathWeight = 0.5;
+constexpr double kCloudWeight = 0.3;
+// A joint's residual below this counts as supported by the data (metres).
+constexpr double kSupportedDistance = 0.1;
+
+Eigen::Vector3d toDouble(const Eigen::Vector3f& v) { return v.cast<double>(); }
+
+// A body surface point moved `depth` metres further along its camera ray:
+// joints lie inside the body, behind the surface the camera sees.
+Eigen::Vector3d behindSurface(const Eigen::Vector3f& surface, double depth) {
+  const Eigen::Vector3d p = toDouble(surface);
+  const double n = p.norm();
+  return n > 0 ? p + p / n * depth : p;
+}
+
+float confidenceFromDistance(double d) { return static_cast<float>(std::clamp(1.0 - d / 0.2, 0.5, 1.0)); }
+
+}  // namespace
+
+void SkeletonFitter::setParams(const Params& params) {
+  const SkeletonModel& model = skeletonModel(params.fitting.skeleton);  // throws on an unknown name
+  if (params.fitting.minimizer != "ccd" && params.fitting.minimizer != "lm")
+    throw Error("unknown fitting.minimizer '" + params.fitting.minimizer + "' (expected ccd or lm)");
+  if (model_ != &model) {
+    model_ = &model;
+    kinematics_ = std::make_unique<SkeletonKinematics>(model);
+    problem_ = std::make_unique<PoseProblem>(*kinematics_);
+    state_ = {};  // a pose of another model means nothing
+  }
+  params_ = params;
+  classifier_.setParams({params.classifiers, params.fitting.classify_by_motion, params.fitting.limb_min_geodesic});
+  const FittingParams& f = params.fitting;
+  nearest_.setParams({f.nn_depth_step, f.nn_depth_max_leaf_size, f.nn_geo_step, f.nn_geo_max_leaf_size,
+                      f.nn_geo_cutoff_factor});
+}
+
+const Track* SkeletonFitter::labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const {
+  for (const auto& [id, r] : state_.labels) {
+    if (r != role) continue;
+    for (const auto& t : tracks)
+      if (t.id == id) return &t;
+  }
+  return nullptr;
+}
+
+void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed, double size) {
+  const auto& joints = model_->joints;
+  auto& targets = problem_->targets;
+  targets.assign(joints.size(), {});
+  evidence_.assign(joints.size(), Evidence::None);
+  const Eigen::Vector3d torso = posed.position[0];
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const JointDef& def = joints[j];
+    JointTarget& t = targets[j];
+    Eigen::Vector3f found;
+    switch (def.energy) {
+      case JointEnergy::Feature: {
+        const Track* track = labelledTrack(in.tracks, def.role);
+        if (track && track->state == TrackState::Measured) {
+          t = {true, true, toDouble(track->position), kFeatureWeight};
+          evidence_[j] = Evidence::Measured;
+          break;
+        }
+        // Extrapolators: the head goes to the topmost, a hand in front of the
+        // body to the foremost of its nearest body points.
+        const Eigen::Vector3f tip = posed.tip[j].cast<float>();
+        if (def.role == FeatureRole::Head && nearest_.topmostNearInCloud(tip, found)) {
+          t = {true, true, toDouble(found), kExtrapolatedWeight};
+          evidence_[j] = Evidence::Extrapolated;
+        } else if ((def.role == FeatureRole::LeftHand || def.role == FeatureRole::RightHand) &&
+                   posed.position[j].z() < torso.z() &&
+                   nearest_.foremostNearInCloud(posed.position[j].cast<float>(), found)) {
+          t = {true, false, behindSurface(found, 0.02 * size), kExtrapolatedWeight};
+          evidence_[j] = Evidence::Extrapolated;
+        }
+        break;
+      }
+      case JointEnergy::GeodesicPath:
+        if (nearest_.meanNearestOnPath(pathSlot(def.path_role), posed.position[j].cast<float>(), found)) {
+          t = {true, false, behindSurface(found, def.radius * size), kPathWeight};
+          evidence_[j] = Evidence::Measured;
+          break;
+        }
+        [[fallthrough]];  // no path: the body cloud keeps it inside the body
+      case JointEnergy::BodyCloud:
+        if (nearest_.meanNearestInCloud(posed.position[j].cast<float>(), found)) {
+          t = {true, false, behindSurface(found, def.radius * size), kCloudWeight};
+          evidence_[j] = def.energy == JointEnergy::BodyCloud ? Evidence::Measured : Evidence::Extrapolated;
+        }
+        break;
+      case JointEnergy::None:
+        break;
+    }
+  }
+}
+
+void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
+  const auto& joints = model_->joints;
+  out.model = model_->name;
+  out.fitted = false;
+  out.labels.clear();
+  out.energy = 0;
+  out.iterations = 0;
+  out.joints.clear();
+  std::vector<int> output_index(joints.size(), -1);
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (joints[j].hidden) continue;
+    output_index[j] = static_cast<int>(out.joints.size());
+    SkeletonJoint sj;
+    sj.name = joints[j].name;
+    out.joints.push_back(sj);
+  }
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (output_index[j] < 0) continue;
+    const int p = joints[j].display_parent;
+    out.joints[output_index[j]].parent = p >= 0 ? output_index[p] : -1;
+  }
+
+  // No user, or another one: forget the skeleton.
+  if (!in.features.has_torso || in.segment.user_id == 0) {
+    state_ = {};
+    return;
+  }
+  if (state_.engaged && in.segment.user_id != state_.user_id) state_ = {};
+
+  const SkeletonKinematics& kin = *kinematics_;
+  bool first = false;
+  if (!state_.engaged) {
+    state_.engaged = true;
+    state_.user_id = in.segment.user_id;
+    state_.pose = kin.restPose(behindSurface(in.features.torso, 0.1), 1.0);
+    first = true;
+  }
+  const double size = state_.pose[kin.sizeIndex()];
+  classifier_.classify(model_->roles(), in.features, in.tracks, size, state_.labels);
+
+  nearest_.buildCloud(in.depth, in.segment.user_mask, in.camera);
+  for (const auto& j : joints) {
+    if (j.energy != JointEnergy::Feature) continue;
+    const Track* track = labelledTrack(in.tracks, j.role);
+    nearest_.buildPath(pathSlot(j.role), in.features, track ? track->feature : -1, in.geodesic);
+  }
+
+  PoseProblem& problem = *problem_;
+  problem.previous = state_.pose;
+  problem.optimise_size = params_.fitting.ccd_minimize_size && model_->optimise_size;
+  PoseVector pose = state_.pose;
+  const int rounds = first ? std::max(params_.fitting.ccd_max_iter, kFirstFrameRounds) : params_.fitting.ccd_max_iter;
+  const bool lm = params_.fitting.minimizer == "lm";
+  for (int round = 0; round < rounds; ++round) {
+    kin.forward(pose, posed_);
+    computeTargets(in, posed_, pose[kin.sizeIndex()]);
+    const double before = problem.energy(pose);
+    MinimiserReport r;
+    if (lm) {
+      r = minimiseLm(problem, pose, 20 * (kin.size() + 1));
+    } else {
+      // CCD sweeps until a sweep gains less than the change threshold (relative).
+      double e = before;
+      for (int sweep = 0; sweep < kMaxCcdSweeps; ++sweep) {
+        const MinimiserReport s = minimiseCcd(problem, pose);
+        r.iterations += s.iterations;
+        r.energy = s.energy;
+        const bool settled = e - s.energy <= params_.fitting.ccd_change_thresh * e;
+        e = s.energy;
+        if (settled) break;
+      }
+    }
+    out.iterations += r.iterations;
+    out.energy = static_cast<float>(r.energy);
+    if (before - r.energy <= params_.fitting.ccd_change_thresh * before) break;
+  }
+  state_.pose = pose;
+  kin.forward(pose, posed_);
+  report(in, posed_, out);
+}
+
+void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out) {
+  const auto& joints = model_->joints;
+  const auto& targets = problem_->targets;
+  const double smoothing = std::clamp(params_.fitting.joint_smoothing, 0.0, 0.95);
+  const bool smooth = smoothing > 0 && state_.output.size() == out.joints.size();
+  state_.output.resize(out.joints.size());
+  int o = 0;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const JointDef& def = joints[j];
+    if (def.hidden) continue;
+    SkeletonJoint& sj = out.joints[o];
+    Eigen::Vector3f position = posed.position[j].cast<float>();
+    if (smooth) position = static_cast<float>(smoothing) * state_.output[o] + static_cast<float>(1 - smoothing) * position;
+    state_.output[o] = position;
+    sj.position = position;
+    const Eigen::Vector2f px = in.camera.project(position);
+    sj.pixel = {px.x(), px.y()};
+    const JointTarget& t = targets[j];
+    const double d = t.active ? ((t.at_tip ? posed.tip[j] : posed.position[j]) - t.point).norm() : 1.0;
+    switch (evidence_[j]) {
+      case Evidence::Measured:
+        if (def.energy == JointEnergy::Feature || d < kSupportedDistance) {
+          sj.state = JointState::Tracked;
+          sj.confidence = confidenceFromDistance(d);
+        } else {
+          sj.state = JointState::Inferred;
+          sj.confidence = 0.3f;
+        }
+        break;
+      case Evidence::Extrapolated:
+        sj.state = JointState::Inferred;
+        sj.confidence = 0.4f;
+        break;
+      case Evidence::None:
+        sj.state = JointState::NotTracked;
+        sj.confidence = 0;
+        break;
+    }
+    if (def.energy == JointEnergy::Feature) {
+      const Track* track = labelledTrack(in.tracks, def.role);
+      sj.track_id = track ? track->id : -1;
+    }
+    ++o;
+  }
+  for (const auto& [id, role] : state_.labels) out.labels.push_back({id, featureRoleName(role)});
+  out.size = static_cast<float>(state_.pose[kinematics_->sizeIndex()]);
+  out.fitted = true;
+}
+
+}  // namespace opensf

@@ -1,0 +1,88 @@
+#pragma once
+// The Fitting module: a skeleton model fitted inside the tracked user each
+// frame. Tracks are classified (head, hands, feet), every joint gets its
+// energy's target (end effectors their feature or an extrapolator's point,
+// inner joints nearest neighbours on the geodesic path or the body cloud),
+// and the chosen minimiser moves the pose from last frame's toward them;
+// fitting.ccd_max_iter rounds re-find the nearest neighbours in between.
+// All temporal state is one copyable value (save/restore for stepping back).
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/camera/intrinsics.h"
+#include "core/features/feature_detector.h"
+#include "core/features/feature_tracker.h"
+#include "core/features/geodesic_map.h"
+#include "core/fitting/fitting_params.h"
+#include "core/fitting/nearest_body_points.h"
+#include "core/fitting/pose_problem.h"
+#include "core/fitting/skeleton_model.h"
+#include "core/fitting/skeleton_result.h"
+#include "core/fitting/track_classifier.h"
+#include "core/segmentation/segmenter.h"
+
+namespace opensf {
+
+struct FitterState {
+  bool engaged = false;
+  int user_id = 0;        // the segment's user the skeleton belongs to
+  PoseVector pose;        // last frame's fitted pose
+  TrackLabels labels;
+  std::vector<Eigen::Vector3f> output;  // last frame's reported joints (smoothing)
+};
+
+struct FitInput {
+  const cv::Mat1w& depth;
+  const UserSegment& segment;
+  const GeodesicMap& geodesic;
+  const FeatureSet& features;
+  const std::vector<Track>& tracks;
+  const CameraIntrinsics& camera;
+};
+
+class SkeletonFitter {
+ public:
+  struct Params {
+    FittingParams fitting;
+    ClassifierParams classifiers;
+  };
+  // The first frame of a fit starts from the rest pose and gets at least
+  // this many rounds to settle.
+  static constexpr int kFirstFrameRounds = 10;
+  // CCD sweeps within one round, at most (each sweep: every chain once).
+  static constexpr int kMaxCcdSweeps = 20;
+
+  SkeletonFitter() { setParams({}); }
+  explicit SkeletonFitter(const Params& params) { setParams(params); }
+  // Throws Error naming fitting.skeleton or fitting.minimizer when unknown.
+  void setParams(const Params& params);
+  const SkeletonModel& model() const { return *model_; }
+  void reset() { state_ = {}; }
+
+  void process(const FitInput& in, SkeletonResult& out);
+
+  FitterState saveState() const { return state_; }
+  void restoreState(const FitterState& state) { state_ = state; }
+
+ private:
+  enum class Evidence { None, Extrapolated, Measured };
+  void computeTargets(const FitInput& in, const PosedJoints& posed, double size);
+  void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
+  const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;
+  int pathSlot(FeatureRole role) const { return static_cast<int>(role); }
+
+  Params params_;
+  const SkeletonModel* model_ = nullptr;
+  std::unique_ptr<SkeletonKinematics> kinematics_;
+  std::unique_ptr<PoseProblem> problem_;
+  TrackClassifier classifier_;
+  NearestBodyPoints nearest_;
+  std::vector<Evidence> evidence_;  // per joint, this round
+  PosedJoints posed_;
+  FitterState state_;
+};
+
+}  // namespace opensf

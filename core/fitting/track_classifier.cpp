@@ -1,0 +1,126 @@
+#include "core/fitting/track_classifier.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace opensf {
+namespace {
+
+const Track* findTrack(const std::vector<Track>& tracks, int id) {
+  for (const auto& t : tracks)
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+bool labelled(const TrackLabels& labels, int id) {
+  return std::any_of(labels.begin(), labels.end(), [id](const auto& l) { return l.first == id; });
+}
+
+bool hasRole(const TrackLabels& labels, FeatureRole role) {
+  return std::any_of(labels.begin(), labels.end(), [role](const auto& l) { return l.second == role; });
+}
+
+const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks, FeatureRole role) {
+  for (const auto& l : labels)
+    if (l.second == role) return findTrack(tracks, l.first);
+  return nullptr;
+}
+
+// > 0 when `p` lies on the image's right of the line from `from` to `to`.
+float sideOf(cv::Point2f from, cv::Point2f to, cv::Point2f p) {
+  const cv::Point2f d1 = to - from, d2 = p - from;
+  return d1.x * d2.y - d1.y * d2.x;
+}
+
+constexpr double kGeometricHeadReach = 2.5;
+
+bool isLeft(FeatureRole r) { return r == FeatureRole::LeftHand || r == FeatureRole::LeftFoot; }
+
+}  // namespace
+
+void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
+                               const std::vector<Track>& tracks, double size, TrackLabels& labels) const {
+  // A label stays until its track is lost (the tracker drops it).
+  std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
+  if (!features.has_torso) return;
+  const ClassifierParams& c = params_.classifiers;
+  const auto wants = [&](FeatureRole r) {
+    return std::find(roles.begin(), roles.end(), r) != roles.end() && !hasRole(labels, r);
+  };
+  const auto free = [&](const Track& t) { return t.state == TrackState::Measured && !labelled(labels, t.id); };
+  const double limb_geodesic = params_.min_limb_geodesic * size;
+
+  if (wants(FeatureRole::Head)) {
+    // The manual takes the highest track within head_max_xz_distance of the
+    // torso. The torso (the mask's centroid) moves toward a raised or reaching
+    // arm, so without the motion rule the nearest track in XZ within 2.5 times
+    // that distance is taken instead.
+    const double xz_limit = params_.by_motion ? c.head_max_xz_distance : kGeometricHeadReach * c.head_max_xz_distance;
+    const Track* best = nullptr;
+    double best_xz = 0;
+    for (const auto& t : tracks) {
+      if (!free(t) || t.age < c.head_min_lifetime || t.mean_speed > c.head_max_mean_speed) continue;
+      if (t.relative.y() >= 0) continue;  // above the torso
+      const double xz = std::hypot(t.relative.x(), t.relative.z());
+      if (xz > xz_limit) continue;
+      if (!best || (params_.by_motion ? t.relative.y() < best->relative.y() : xz < best_xz)) {
+        best = &t;
+        best_xz = xz;
+      }
+    }
+    if (best) labels.emplace_back(best->id, FeatureRole::Head);
+  }
+
+  // Left and right by the torso -> head line; without a head role (the lower
+  // body) by the vertical through the torso.
+  const Track* head = trackOf(labels, tracks, FeatureRole::Head);
+  const bool head_role = std::find(roles.begin(), roles.end(), FeatureRole::Head) != roles.end();
+  const cv::Point2f torso_px = features.torso_pixel;
+  const cv::Point2f up_px = head ? head->pixel : torso_px - cv::Point2f(0, 100);
+  const auto sideMatches = [&](FeatureRole role, const Track& t) {
+    const float s = sideOf(torso_px, up_px, t.pixel);
+    return isLeft(role) ? s > 0 : s < 0;
+  };
+
+  for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
+    if (!wants(role) || (head_role && !head)) continue;  // hands wait for the head
+    const Track* best = nullptr;
+    for (const auto& t : tracks) {
+      if (!free(t) || t.age < c.hand_min_lifetime) continue;
+      if (t.relative.y() > c.hand_torso_height_tolerance) continue;
+      if (!sideMatches(role, t)) continue;
+      if (params_.by_motion ? t.summed_speed < c.hand_min_summed_rel_mean_speed : t.geodesic < limb_geodesic) continue;
+      if (!best || t.geodesic > best->geodesic) best = &t;
+    }
+    if (best) labels.emplace_back(best->id, role);
+  }
+
+  for (FeatureRole role : {FeatureRole::LeftFoot, FeatureRole::RightFoot}) {
+    if (!wants(role)) continue;
+    const Track* best = nullptr;
+    for (const auto& t : tracks) {
+      if (!free(t) || t.age < c.foot_min_lifetime) continue;
+      if (t.relative.y() < c.foot_torso_height_tolerance) continue;  // beneath the torso
+      if (!sideMatches(role, t)) continue;
+      if (!best || t.relative.y() > best->relative.y()) best = &t;
+    }
+    if (best) labels.emplace_back(best->id, role);
+  }
+
+  if (wants(FeatureRole::Effector)) {
+    const Track* best = nullptr;
+    for (const auto& t : tracks) {
+      if (!free(t) || t.age < c.manipulator_min_lifetime) continue;
+      if (t.relative.y() > c.manipulator_torso_height_tolerance) continue;
+      if (params_.by_motion) {
+        if (t.summed_speed < c.manipulator_min_summed_rel_mean_speed || t.speed < c.manipulator_min_rel_speed) continue;
+      } else if (t.geodesic < limb_geodesic) {
+        continue;
+      }
+      if (!best || t.geodesic > best->geodesic) best = &t;
+    }
+    if (best) labels.emplace_back(best->id, FeatureRole::Effector);
+  }
+}
+
+}  // namespace opensf

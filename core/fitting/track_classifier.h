@@ -1,0 +1,44 @@
+#pragma once
+// The classificators: which feature track is the head, a hand, a foot or the
+// manipulator's end. The manual's rules with their parameters: a label is
+// given once a track qualifies and stays until the track is lost; hands wait
+// for the head; left and right are the person's own, split by the 2D line
+// from the torso to the head (the person's left hand is on the image's right
+// in an unmirrored camera).
+//
+// The manual's hand and manipulator rules also wait for motion (a summed
+// mean speed). By default (fitting.classify_by_motion off) geometry stands in
+// for it: a track far enough from the centre along the body, so a person
+// standing still is classified within the lifetimes.
+#include <utility>
+#include <vector>
+
+#include "core/features/feature_detector.h"
+#include "core/features/feature_tracker.h"
+#include "core/fitting/fitting_params.h"
+#include "core/fitting/skeleton_model.h"
+
+namespace opensf {
+
+using TrackLabels = std::vector<std::pair<int, FeatureRole>>;  // track id -> role
+
+class TrackClassifier {
+ public:
+  struct Params {
+    ClassifierParams classifiers;
+    bool by_motion = false;
+    double min_limb_geodesic = 0.35;  // geometric rule: metres from the centre along the body
+  };
+
+  void setParams(const Params& params) { params_ = params; }
+  // Updates `labels` for this frame: drops the labels of tracks gone, gives
+  // the model's missing roles to tracks that qualify. `size` scales the
+  // geometric distances to the fitted body.
+  void classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
+                const std::vector<Track>& tracks, double size, TrackLabels& labels) const;
+
+ private:
+  Params params_;
+};
+
+}  // namespace opensf

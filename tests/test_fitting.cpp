@@ -1,0 +1,377 @@
+// The Fitting module: skeleton models, kinematics, minimisers, classification
+// and the fitted skeleton on synthetic and real frames.
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/eval/joint_scoring.h"
+#include "core/fitting/pose_problem.h"
+#include "core/fitting/skeleton_fitter.h"
+#include "core/fitting/skeleton_model.h"
+#include "core/io/depth_png.h"
+#include "core/params/param_table.h"
+#include "core/pipeline/pipeline.h"
+#include "core/sources/source_factory.h"
+#include "core/synthetic/motion_clip.h"
+#include "core/synthetic/synthetic_source.h"
+#include "core/util/error.h"
+#include "test_support.h"
+
+namespace opensf {
+namespace {
+
+std::vector<std::string> jointNames(const SkeletonModel& m) {
+  std::vector<std::string> names;
+  for (const auto& j : m.joints)
+    if (!j.hidden) names.emplace_back(j.name);
+  return names;
+}
+
+TEST(SkeletonModels, EachModelHasTheManualsJoints) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(jointNames(skeletonModel("upper")),
+            (V{"torso", "neck", "head", "left_shoulder", "left_elbow", "left_hand", "right_shoulder", "right_elbow",
+               "right_hand"}));
+  EXPECT_EQ(jointNames(skeletonModel("lower")),
+            (V{"torso", "pelvis", "left_hip", "left_knee", "left_foot", "right_hip", "right_knee", "right_foot"}));
+  EXPECT_EQ(jointNames(skeletonModel("full")).size(), 16u);
+  EXPECT_EQ(jointNames(skeletonModel("simple")), (V{"torso", "neck", "head", "left_hand", "right_hand"}));
+  EXPECT_EQ(jointNames(skeletonModel("manipulator")), (V{"base", "elbow", "end"}));
+  EXPECT_FALSE(skeletonModel("manipulator").optimise_size);
+  EXPECT_TRUE(skeletonModel("full").optimise_size);
+  EXPECT_THROW(skeletonModel("octopus"), Error);
+}
+
+TEST(SkeletonModels, ClassifierDefaultsAreTheManuals) {
+  const ClassifierParams c;
+  EXPECT_EQ(c.head_max_xz_distance, 0.1);
+  EXPECT_EQ(c.head_min_lifetime, 10);
+  EXPECT_EQ(c.head_max_mean_speed, 0.2);
+  EXPECT_EQ(c.hand_torso_height_tolerance, 0.3);
+  EXPECT_EQ(c.hand_min_lifetime, 5);
+  EXPECT_EQ(c.hand_min_summed_rel_mean_speed, 0.05);
+  EXPECT_EQ(c.foot_torso_height_tolerance, 0.3);
+  EXPECT_EQ(c.foot_min_lifetime, 10);
+  EXPECT_EQ(c.manipulator_torso_height_tolerance, 0.2);
+  EXPECT_EQ(c.manipulator_min_lifetime, 10);
+  EXPECT_EQ(c.manipulator_min_summed_rel_mean_speed, 0.03);
+  EXPECT_EQ(c.manipulator_min_rel_speed, 0.08);
+  const FittingParams f;
+  EXPECT_EQ(f.ccd_max_iter, 1);
+  EXPECT_EQ(f.nn_depth_step, 3);
+  EXPECT_EQ(f.nn_geo_cutoff_factor, 0.5);
+}
+
+TEST(SkeletonKinematics, RestPoseHasTheBoneLengthsAndFacesTheCamera) {
+  const SkeletonModel& m = skeletonModel("upper");
+  SkeletonKinematics kin(m);
+  PosedJoints posed;
+  kin.forward(kin.restPose({0, 0, 2.5}, 1.0), posed);
+  const int neck = m.find("neck"), head = m.find("head"), rs = m.find("right_shoulder"), ls = m.find("left_shoulder");
+  EXPECT_NEAR((posed.position[head] - posed.position[neck]).norm(), m.joints[head].offset.norm(), 1e-9);
+  EXPECT_LT(posed.position[head].y(), posed.position[neck].y());  // up is -y
+  EXPECT_LT(posed.position[rs].x(), posed.position[ls].x());      // the person's right is the image's left
+  // Size scales every bone.
+  PosedJoints big;
+  kin.forward(kin.restPose({0, 0, 2.5}, 1.2), big);
+  EXPECT_NEAR((big.position[head] - big.position[neck]).norm(), 1.2 * m.joints[head].offset.norm(), 1e-9);
+}
+
+TEST(SkeletonKinematics, LimitsClampAndAnglesMoveTheRightWay) {
+  const SkeletonModel& m = skeletonModel("upper");
+  SkeletonKinematics kin(m);
+  PoseVector pose = kin.restPose({0, 0, 2.5});
+  const int rs = m.find("right_shoulder"), re = m.find("right_elbow"), rh = m.find("right_hand");
+  const int abduct = kin.dofBegin(rs), elbow = kin.dofBegin(re);
+  pose[abduct] = 90;  // right arm straight out to the image's left
+  pose[elbow] = 0;
+  PosedJoints posed;
+  kin.forward(pose, posed);
+  EXPECT_NEAR(posed.position[re].y(), posed.position[rs].y(), 1e-6);
+  EXPECT_LT(posed.position[re].x(), posed.position[rs].x() - 0.3);
+  pose[elbow] = 30;  // beyond the hinge (0 .. -160): clamped
+  pose[kin.sizeIndex()] = 3;
+  kin.clamp(pose);
+  EXPECT_EQ(pose[elbow], 0);
+  EXPECT_EQ(pose[kin.sizeIndex()], SkeletonKinematics::kMaxSize);
+  pose[elbow] = -90;  // the forearm bends toward the camera
+  kin.forward(pose, posed);
+  EXPECT_LT(posed.position[rh].z(), posed.position[re].z() - 0.25);
+}
+
+// Targets at every joint of a known pose: the minimiser must find it again.
+PoseProblem problemFor(const SkeletonKinematics& kin, const PoseVector& truth, const PoseVector& start) {
+  PoseProblem problem(kin);
+  PosedJoints posed;
+  kin.forward(truth, posed);
+  problem.targets.resize(kin.model().joints.size());
+  for (std::size_t j = 0; j < posed.position.size(); ++j) problem.targets[j] = {true, false, posed.position[j], 1.0};
+  problem.previous = start;
+  problem.angle_pull = 1e-6;
+  problem.size_pull = 1e-6;
+  return problem;
+}
+
+PoseVector targetPose(const SkeletonKinematics& kin) {
+  const SkeletonModel& m = kin.model();
+  PoseVector truth = kin.restPose({0.1, -0.05, 2.4}, 1.05);
+  truth[kin.dofBegin(m.find("left_shoulder"))] = -60;  // left arm half raised
+  truth[kin.dofBegin(m.find("left_elbow"))] = -40;
+  truth[kin.dofBegin(m.find("right_shoulder")) + 1] = -45;  // right arm forward
+  truth[kin.dofBegin(m.find("right_elbow"))] = -30;
+  truth[3] = 10;  // a little yaw
+  return truth;
+}
+
+double worstJointError(const SkeletonKinematics& kin, const PoseVector& a, const PoseVector& b) {
+  PosedJoints pa, pb;
+  kin.forward(a, pa);
+  kin.forward(b, pb);
+  double worst = 0;
+  for (std::size_t j = 0; j < pa.position.size(); ++j) worst = std::max(worst, (pa.position[j] - pb.position[j]).norm());
+  return worst;
+}
+
+TEST(PoseMinimisers, CcdConvergesOnAKnownPose) {
+  SkeletonKinematics kin(skeletonModel("upper"));
+  const PoseVector truth = targetPose(kin);
+  PoseVector pose = kin.restPose({0.0, 0.0, 2.5}, 1.0);
+  const PoseProblem problem = problemFor(kin, truth, pose);
+  const double start = problem.energy(pose);
+  for (int sweep = 0; sweep < 60; ++sweep) minimiseCcd(problem, pose);
+  EXPECT_LT(problem.energy(pose), 1e-3 * start);
+  EXPECT_LT(worstJointError(kin, pose, truth), 0.03);
+}
+
+TEST(PoseMinimisers, LevenbergMarquardtAgreesWithCcdOnAnEasyPose) {
+  SkeletonKinematics kin(skeletonModel("upper"));
+  const PoseVector truth = targetPose(kin);
+  PoseVector ccd = kin.restPose({0.05, -0.02, 2.45}, 1.0);
+  PoseVector lm = ccd;
+  const PoseProblem problem = problemFor(kin, truth, ccd);
+  for (int sweep = 0; sweep < 60; ++sweep) minimiseCcd(problem, ccd);
+  minimiseLm(problem, lm, 4000);
+  EXPECT_LT(worstJointError(kin, lm, truth), 0.03);
+  EXPECT_LT(worstJointError(kin, lm, ccd), 0.04);
+}
+
+// A synthetic person who stands still from frame 1 (no walk in).
+std::unique_ptr<SyntheticSource> stillPerson(const std::string& pose_json) {
+  MotionClip clip = parseMotionClip(R"({"name": "test_still", "fps": 30, "keys": [{"dt": 0.0, "pose": )" + pose_json +
+                                        R"(}, {"dt": 1.5, "pose": {}}]})",
+                                    "test");
+  return std::make_unique<SyntheticSource>(std::move(clip), SyntheticParams{}, "synthetic:test_still");
+}
+
+TEST(SkeletonFitting, StillPersonGetsHeadAndBothHandsWithin15Frames) {
+  const auto source = stillPerson(R"({"x": 0.0, "z": 2.6, "right_shoulder_abduct": 60, "left_shoulder_abduct": 60})");
+  Pipeline pipeline(ParamSet{}, source->info().intrinsics);
+  Frame frame;
+  FrameResult r;
+  int frames = 0;
+  for (; frames <= 16 && source->read(frame); ++frames) pipeline.process(frame, r);
+  ASSERT_TRUE(r.skeleton.fitted);
+  for (const char* name : {"head", "left_hand", "right_hand"}) {
+    SCOPED_TRACE(name);
+    const SkeletonJoint* j = r.skeleton.find(name);
+    ASSERT_NE(j, nullptr);
+    EXPECT_EQ(j->state, JointState::Tracked);
+    const JointTruth* gt = nullptr;
+    for (const auto& t : r.truth->joints)
+      if (t.name == name) gt = &t;
+    ASSERT_NE(gt, nullptr);
+    EXPECT_LT((j->position - gt->position).norm(), 0.10f);
+  }
+  // The person's right hand is on the image's left.
+  EXPECT_LT(r.skeleton.find("right_hand")->pixel.x, r.skeleton.find("left_hand")->pixel.x);
+}
+
+TEST(SkeletonFitting, EveryModelFitsAndReportsAllItsJoints) {
+  for (const char* model : {"upper", "lower", "full", "simple", "manipulator"}) {
+    SCOPED_TRACE(model);
+    const auto source = stillPerson(R"({"x": 0.0, "z": 2.6, "right_shoulder_abduct": 60, "left_shoulder_abduct": 60})");
+    ParamSet params;
+    params.fitting.skeleton = model;
+    for (const char* minimiser : {"ccd", "lm"}) {
+      params.fitting.minimizer = minimiser;
+      Pipeline pipeline(params, source->info().intrinsics);
+      source->seek(0);
+      Frame frame;
+      FrameResult r;
+      for (int i = 0; i <= 20 && source->read(frame); ++i) pipeline.process(frame, r);
+      ASSERT_TRUE(r.skeleton.fitted);
+      EXPECT_EQ(r.skeleton.joints.size(), jointNames(skeletonModel(model)).size());
+      for (const auto& j : r.skeleton.joints) {
+        EXPECT_TRUE(j.position.allFinite()) << j.name;
+        EXPECT_GE(j.confidence, 0.f);
+        EXPECT_LE(j.confidence, 1.f);
+      }
+    }
+  }
+}
+
+TEST(SkeletonFitting, UnknownModelOrMinimiserIsNamed) {
+  ParamSet params;
+  params.fitting.minimizer = "newton";
+  try {
+    Pipeline pipeline(params, CameraIntrinsics::kinectV1());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fitting.minimizer"), std::string::npos);
+  }
+}
+
+TEST(SkeletonFitting, HandsInFrontOfTheTorsoAreExtrapolated) {
+  // Arms out for a second (classified), then both hands in front of the belly:
+  // the geodesic map no longer ends at them.
+  MotionClip clip = parseMotionClip(
+      R"({"name": "test_front", "fps": 30, "keys": [
+        {"dt": 0.0, "pose": {"x": 0.0, "z": 2.6, "right_shoulder_abduct": 60, "left_shoulder_abduct": 60}},
+        {"dt": 1.0, "pose": {}},
+        {"dt": 0.8, "pose": {"right_shoulder_abduct": 10, "left_shoulder_abduct": 10, "right_shoulder_flex": 40,
+                              "left_shoulder_flex": 40, "right_elbow": 90, "left_elbow": 90}},
+        {"dt": 1.0, "pose": {}}]})",
+      "test");
+  SyntheticSource source(std::move(clip), SyntheticParams{}, "synthetic:test_front");
+  Pipeline pipeline(ParamSet{}, source.info().intrinsics);
+  Frame frame;
+  FrameResult r;
+  while (source.read(frame)) pipeline.process(frame, r);
+  ASSERT_TRUE(r.skeleton.fitted);
+  for (const char* name : {"left_hand", "right_hand"}) {
+    SCOPED_TRACE(name);
+    const SkeletonJoint* j = r.skeleton.find(name);
+    EXPECT_NE(j->state, JointState::NotTracked);
+    for (const auto& t : r.truth->joints)
+      if (t.name == name) {
+        EXPECT_LT((j->position - t.position).norm(), 0.20f);
+      }
+  }
+}
+
+struct HandBoxes {
+  const char* file;
+  cv::Rect head, image_left_hand, image_right_hand;  // hand-labelled (see test_features.cpp)
+};
+const HandBoxes kSkeltrack[] = {
+    {"depth-data-1028894671.png", {255, 90, 100, 100}, {60, 320, 90, 90}, {455, 295, 95, 85}},
+    {"depth-data-1045879925.png", {280, 90, 100, 110}, {60, 70, 90, 90}, {480, 60, 90, 90}},
+    {"depth-data-1058893191.png", {265, 90, 100, 100}, {80, 180, 90, 90}, {430, 160, 90, 90}},
+    {"depth-data-1070905432.png", {270, 100, 100, 100}, {0, 20, 80, 80}, {395, 290, 95, 80}},
+    {"depth-data-1166565565.png", {270, 40, 110, 110}, {70, 370, 100, 70}, {410, 0, 100, 100}},
+};
+
+// The real frames as the issue describes the sequence: an empty frame, then
+// the still frame 15 times. The camera is taken as unmirrored, so the
+// person's right hand is the one on the image's left.
+TEST(SkeletonFitting, RealFramesGetHeadAndHandsOnTheCorrectSide) {
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  for (const HandBoxes& boxes : kSkeltrack) {
+    SCOPED_TRACE(boxes.file);
+    const cv::Mat1w depth = readDepthPng(dir / boxes.file);
+    Pipeline pipeline(ParamSet{}, CameraIntrinsics::kinectV1(depth.cols, depth.rows));
+    FrameResult r;
+    Frame frame;
+    frame.depth = cv::Mat1w(depth.size(), std::uint16_t{0});
+    pipeline.process(frame, r);
+    for (int i = 1; i <= 15; ++i) {
+      frame.depth = depth;
+      frame.index = i;
+      pipeline.process(frame, r);
+    }
+    ASSERT_TRUE(r.skeleton.fitted);
+    const auto inside = [&](const char* name, const cv::Rect& box) {
+      const SkeletonJoint* j = r.skeleton.find(name);
+      EXPECT_NE(j->state, JointState::NotTracked) << name;
+      EXPECT_TRUE(box.contains(cv::Point(j->pixel))) << name << " at " << j->pixel << ", expected in " << box;
+    };
+    inside("head", boxes.head);
+    inside("right_hand", boxes.image_left_hand);
+    inside("left_hand", boxes.image_right_hand);
+  }
+}
+
+// The 2012 behaviour on still people, kept behind fitting.classify_by_motion:
+// the real frame repeated exactly never moves, so its hands are never classified.
+TEST(SkeletonFitting, ManualMotionRuleWaitsForMovement) {
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  const cv::Mat1w depth = readDepthPng(dir / kSkeltrack[0].file);
+  for (bool by_motion : {true, false}) {
+    ParamSet params;
+    params.fitting.classify_by_motion = by_motion;
+    Pipeline pipeline(params, CameraIntrinsics::kinectV1(depth.cols, depth.rows));
+    FrameResult r;
+    Frame frame;
+    frame.depth = cv::Mat1w(depth.size(), std::uint16_t{0});
+    pipeline.process(frame, r);
+    frame.depth = depth;
+    for (int i = 1; i <= 30; ++i) pipeline.process(frame, r);
+    ASSERT_TRUE(r.skeleton.fitted);
+    EXPECT_EQ(r.skeleton.labelOf(r.skeleton.find("head")->track_id), "head");
+    EXPECT_EQ(r.skeleton.find("left_hand")->track_id >= 0, !by_motion) << "by motion: " << by_motion;
+  }
+}
+
+TEST(SkeletonFitting, SameInputSameJointsAndStepBackRestoresThem) {
+  const auto run = [](int frames, std::vector<SkeletonResult>& out) {
+    auto source = openSource("synthetic:wave_right", ParamSet{});
+    Pipeline pipeline(ParamSet{}, source->info().intrinsics);
+    Frame frame;
+    FrameResult r;
+    for (int i = 0; i < frames && source->read(frame); ++i) {
+      pipeline.process(frame, r);
+      out.push_back(r.skeleton);
+    }
+  };
+  std::vector<SkeletonResult> a, b;
+  run(90, a);
+  run(90, b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < a[i].joints.size(); ++j) ASSERT_EQ(a[i].joints[j].position, b[i].joints[j].position);
+
+  // Save before frame 60, process 60..69, restore, process again: identical.
+  auto source = openSource("synthetic:wave_right", ParamSet{});
+  Pipeline pipeline(ParamSet{}, source->info().intrinsics);
+  Frame frame;
+  FrameResult r;
+  for (int i = 0; i < 60 && source->read(frame); ++i) pipeline.process(frame, r);
+  const PipelineState saved = pipeline.saveState();
+  std::vector<Eigen::Vector3f> first, second;
+  for (int i = 0; i < 10 && source->read(frame); ++i) {
+    pipeline.process(frame, r);
+    for (const auto& j : r.skeleton.joints) first.push_back(j.position);
+  }
+  pipeline.restoreState(saved);
+  dynamic_cast<RecordedSource&>(*source).seek(60);
+  for (int i = 0; i < 10 && source->read(frame); ++i) {
+    pipeline.process(frame, r);
+    for (const auto& j : r.skeleton.joints) second.push_back(j.position);
+  }
+  EXPECT_EQ(first, second);
+}
+
+// Regression guards at the accuracy reached (see docs/accuracy.md), not the
+// issue's targets, which are not met yet.
+TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
+  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 11.0}, {"t_pose", 11.0}, {"wave_right", 11.0}}) {
+    SCOPED_TRACE(clip);
+    auto source = openSource(std::string("synthetic:") + clip, ParamSet{});
+    Pipeline pipeline(ParamSet{}, source->info().intrinsics);
+    JointScorer scorer;
+    Frame frame;
+    FrameResult r;
+    while (source->read(frame)) {
+      pipeline.process(frame, r);
+      scorer.add(r.index, r.skeleton, *r.truth);
+    }
+    const EvalSummary e = scorer.summary();
+    EXPECT_LT(100 * e.overall.meanError(), max_mean_cm);
+    EXPECT_GT(e.overall.detectionRate(), 0.95);
+    EXPECT_GE(e.first_full_skeleton, 0);
+  }
+}
+
+}  // namespace
+}  // namespace opensf
