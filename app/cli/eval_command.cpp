@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -19,17 +20,31 @@ void writeErrors(std::ostream& out, const FrameResult& r) {
     for (const auto& gt : r.truth->joints) {
       if (gt.name != j.name || !gt.visible) continue;
       out << r.index << ',' << j.name << ',' << jointStateName(r.skeleton.fitted ? j.state : JointState::NotTracked)
-          << ',' << (j.position - gt.position).norm() << '\n';
+          << ',' << (j.position - gt.position).norm() << ',' << j.position.x() - gt.position.x() << ','
+          << j.position.y() - gt.position.y() << ',' << j.position.z() - gt.position.z() << '\n';
     }
   }
 }
 
-EvalSummary evaluate(const std::string& input, const ParamSet& params, long long frames,
-                     std::ostream* errors = nullptr) {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+struct Evaluation {
+  EvalSummary summary;
+  double fitting_ms = 0;  // median over frames with a fitted skeleton
+};
+
+Evaluation evaluate(const std::string& input, const ParamSet& params, long long frames,
+                    std::ostream* errors = nullptr) {
   const auto source = openSource(input, params);
   JointScorer scorer;
   bool any_truth = false;
+  std::vector<double> fitting_ms;
   trackFrames(*source, params, frames, [&](const FrameResult& r) {
+    if (r.skeleton.fitted) fitting_ms.push_back(r.times.fitting_ms);
     if (!r.truth) return;
     any_truth = true;
     scorer.add(r.index, r.skeleton, *r.truth);
@@ -37,7 +52,7 @@ EvalSummary evaluate(const std::string& input, const ParamSet& params, long long
   });
   if (!any_truth)
     throw Error("'" + input + "' has no ground truth: eval needs a synthetic clip or a recording made from one");
-  return scorer.summary();
+  return {scorer.summary(), median(std::move(fitting_ms))};
 }
 
 nlohmann::json toJson(const JointScore& s) {
@@ -102,13 +117,15 @@ void addCommandEval(CLI::App& app) {
       if (!errors_file->empty()) {
         errors.open(*errors_file);
         if (!errors) throw Error("cannot write '" + *errors_file + "'");
-        errors << "frame,joint,state,error_m\n";
+        errors << "frame,joint,state,error_m,dx_m,dy_m,dz_m\n";
       }
-      const EvalSummary e = evaluate(*input, params, *frames, errors_file->empty() ? nullptr : &errors);
+      const Evaluation ev = evaluate(*input, params, *frames, errors_file->empty() ? nullptr : &errors);
+      const EvalSummary& e = ev.summary;
       if (json) {
         nlohmann::json doc = toJson(e);
         doc["input"] = *input;
         doc["skeleton"] = params.fitting.skeleton;
+        doc["fitting_ms_median"] = ev.fitting_ms;
         std::cout << doc.dump(1) << "\n";
         return;
       }
@@ -117,20 +134,24 @@ void addCommandEval(CLI::App& app) {
       printHeader("joint");
       for (const auto& s : e.joints) printRow(s);
       printRow(e.overall);
-      std::printf("%s\n", summaryLine(*input, e).c_str());
+      std::printf("%s, fitting %.2f ms/frame (median)\n", summaryLine(*input, e).c_str(), ev.fitting_ms);
       return;
     }
     nlohmann::json doc = {{"skeleton", params.fitting.skeleton}, {"clips", nlohmann::json::array()}};
     JointScore pooled{.name = "all clips"};
+    std::vector<double> clip_fitting_ms;
     if (!json) printHeader("clip");
     for (const auto& clip : syntheticClips()) {
       const std::string name = "synthetic:" + clip.name;
-      const EvalSummary e = evaluate(name, params, *frames);
+      const Evaluation ev = evaluate(name, params, *frames);
+      const EvalSummary& e = ev.summary;
+      clip_fitting_ms.push_back(ev.fitting_ms);
       JointScore row = e.overall;
       row.name = clip.name;
       if (json) {
         nlohmann::json c = toJson(e);
         c["input"] = name;
+        c["fitting_ms_median"] = ev.fitting_ms;
         doc["clips"].push_back(c);
       } else {
         printRow(row);
@@ -148,9 +169,10 @@ void addCommandEval(CLI::App& app) {
       return;
     }
     printRow(pooled);
-    std::printf("all clips (%s): mean error %.1f cm, median %.1f cm, %.1f%% within 10 cm, %.1f%% detected, %d swaps\n",
+    std::printf("all clips (%s): mean error %.1f cm, median %.1f cm, %.1f%% within 10 cm, %.1f%% detected, %d swaps, "
+                "fitting %.2f ms/frame (median of the clips' medians)\n",
                 params.fitting.skeleton.c_str(), 100 * pooled.meanError(), 100 * pooled.medianError(),
-                100 * pooled.within10(), 100 * pooled.detectionRate(), pooled.swaps);
+                100 * pooled.within10(), 100 * pooled.detectionRate(), pooled.swaps, median(clip_fitting_ms));
   });
 }
 

@@ -47,10 +47,28 @@ void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const 
   if (optimise_size) out[r++] = std::sqrt(size_pull) * (pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()]);
 }
 
+// The squared norm of residuals(), without building the vector: CCD calls
+// this hundreds of times per frame.
 double PoseProblem::energy(const PoseVector& pose) const {
-  Eigen::VectorXd r;
-  residuals(pose, r);
-  return r.squaredNorm();
+  kin_->forward(pose, posed_);
+  double e = 0;
+  for (std::size_t j = 0; j < targets.size(); ++j) {
+    const JointTarget& t = targets[j];
+    if (t.active) e += t.weight * ((t.at_tip ? posed_.tip[j] : posed_.position[j]) - t.point).squaredNorm();
+  }
+  double pull = 0;
+  for (int i = 0; i < kin_->sizeIndex(); ++i) {
+    const DofKind k = kin_->dof(i).kind;
+    if (isTranslation(k)) continue;
+    const double d = (pose[i] - previous[i]) * (isRotation(k) ? kRadiansPerDegree : 1.0);
+    pull += d * d;
+  }
+  e += angle_pull * pull;
+  if (optimise_size) {
+    const double d = pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()];
+    e += size_pull * d * d;
+  }
+  return e;
 }
 
 namespace {

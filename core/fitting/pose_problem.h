@@ -48,7 +48,7 @@ struct MinimiserReport {
 
 // One CCD pass: for each end effector, its chain from the effector up to the
 // root, each dof by a line search; then the size. `pose` stays in limits.
-MinimiserReport minimiseCcd(const PoseProblem& problem, PoseVector& pose, int max_line_steps = 12);
+MinimiserReport minimiseCcd(const PoseProblem& problem, PoseVector& pose, int max_line_steps = 10);
 // Levenberg-Marquardt from `pose`, at most `max_evaluations` residual evaluations.
 MinimiserReport minimiseLm(const PoseProblem& problem, PoseVector& pose, int max_evaluations);
 

@@ -71,7 +71,7 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
       case JointEnergy::Feature: {
         const Track* track = labelledTrack(in.tracks, def.role);
         if (track && track->state == TrackState::Measured) {
-          t = {true, true, toDouble(track->position), kFeatureWeight};
+          t = {true, true, behindSurface(track->position, def.radius * size), kFeatureWeight};
           evidence_[j] = Evidence::Measured;
           break;
         }

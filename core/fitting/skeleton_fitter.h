@@ -53,7 +53,7 @@ class SkeletonFitter {
   // this many rounds to settle.
   static constexpr int kFirstFrameRounds = 10;
   // CCD sweeps within one round, at most (each sweep: every chain once).
-  static constexpr int kMaxCcdSweeps = 20;
+  static constexpr int kMaxCcdSweeps = 12;
 
   SkeletonFitter() { setParams({}); }
   explicit SkeletonFitter(const Params& params) { setParams(params); }

@@ -53,7 +53,7 @@ JointDef arm(int torso, double side, std::string_view shoulder) {
             rot(DofKind::RotateX, 0, -180, 60),
             rot(DofKind::RotateY, 0, -90, 90)};
   j.energy = JointEnergy::BodyCloud;
-  j.radius = 0.06;
+  j.radius = 0.045;
   return j;
 }
 
@@ -69,7 +69,7 @@ void addUpperBody(SkeletonModel& m) {
   const int neck_index = 1;
   m.joints.push_back({.name = "head", .parent = neck_index, .display_parent = neck_index,
                       .offset = Vec3(0, -kNeckToHead, -0.01 * kHeight), .energy = JointEnergy::Feature,
-                      .role = FeatureRole::Head, .tip = Vec3(0, -0.112, 0), .radius = 0.0});
+                      .role = FeatureRole::Head, .tip = Vec3(0, -0.112, 0), .radius = 0.04});
   for (double side : {-1.0, 1.0}) {
     const bool right = side > 0;
     JointDef shoulder = arm(torso, side, right ? "right_shoulder" : "left_shoulder");
@@ -87,7 +87,7 @@ void addUpperBody(SkeletonModel& m) {
     m.joints.push_back({.name = right ? "right_hand" : "left_hand", .parent = e, .display_parent = e,
                         .offset = Vec3(0, kForearm, 0), .energy = JointEnergy::Feature,
                         .role = right ? FeatureRole::RightHand : FeatureRole::LeftHand,
-                        .tip = Vec3(0, 0.085, 0), .radius = 0.0});
+                        .tip = Vec3(0, 0.085, 0), .radius = 0.015});
   }
 }
 
@@ -120,7 +120,7 @@ void addLowerBody(SkeletonModel& m) {
     m.joints.push_back({.name = right ? "right_foot" : "left_foot", .parent = h + 1, .display_parent = h + 1,
                         .offset = Vec3(0, kShin, 0), .energy = JointEnergy::Feature,
                         .role = right ? FeatureRole::RightFoot : FeatureRole::LeftFoot,
-                        .tip = Vec3(0, 0.034, -0.2), .radius = 0.0});
+                        .tip = Vec3(0, 0.034, -0.2), .radius = 0.02});
   }
 }
 
@@ -160,7 +160,7 @@ SkeletonModel simpleModel() {
     JointDef hand{.name = right ? "right_hand" : "left_hand", .parent = p, .display_parent = 1,
                   .offset = Vec3(0, kUpperArm + kForearm, 0), .energy = JointEnergy::Feature,
                   .role = right ? FeatureRole::RightHand : FeatureRole::LeftHand,
-                  .tip = Vec3(0, 0.085, 0), .radius = 0.0};
+                  .tip = Vec3(0, 0.085, 0), .radius = 0.015};
     hand.dofs = {{DofKind::Extend, 0.97, 0.25, 1.0, 0.05}};
     m.joints.push_back(hand);
   }
@@ -193,12 +193,15 @@ SkeletonModel manipulatorModel() {
 
 Mat3 elementary(DofKind kind, double degrees) {
   const double a = degrees * std::numbers::pi / 180.0;
+  const double c = std::cos(a), s = std::sin(a);
+  Mat3 r;
   switch (kind) {
-    case DofKind::RotateX: return Eigen::AngleAxisd(a, Vec3::UnitX()).toRotationMatrix();
-    case DofKind::RotateY: return Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix();
-    case DofKind::RotateZ: return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
-    default: return Mat3::Identity();
+    case DofKind::RotateX: r << 1, 0, 0, 0, c, -s, 0, s, c; break;
+    case DofKind::RotateY: r << c, 0, s, 0, 1, 0, -s, 0, c; break;
+    case DofKind::RotateZ: r << c, -s, 0, s, c, 0, 0, 0, 1; break;
+    default: r.setIdentity(); break;
   }
+  return r;
 }
 
 }  // namespace
