@@ -8,6 +8,8 @@ add_executable(opensf
   cli/record_command.cpp
   cli/features_command.cpp
   cli/segment_command.cpp
+  cli/bench_command.cpp
+  cli/allocation_counter.cpp
 )
 target_include_directories(opensf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(opensf PRIVATE opensf_core opensf::cli11 opensf_warnings)

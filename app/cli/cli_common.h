@@ -35,5 +35,6 @@ void addCommandRecord(CLI::App& app);
 void addCommandDevices(CLI::App& app);
 void addCommandFeatures(CLI::App& app);
 void addCommandSegment(CLI::App& app);
+void addCommandBench(CLI::App& app);
 
 }  // namespace opensf::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   opensf::cli::addCommandDevices(app);
   opensf::cli::addCommandFeatures(app);
   opensf::cli::addCommandSegment(app);
+  opensf::cli::addCommandBench(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
