@@ -69,5 +69,36 @@ python3 -c "import json; d=json.load(open('$TMP/out')); assert d['frame_count']=
 expect_error "no such OpenNI2 device" "cannot be opened" "$OPENSF" info openni:NoSuchDevice
 expect_error "bad Kinect index" "must be a number" "$OPENSF" info freenect:one
 
+# opensf bench: every stage in the text and in the JSON, warm-up said.
+expect_ok "bench text" "$OPENSF" bench --input synthetic:still --frames 5 --warmup 2
+for stage in input segmentation geodesic features tracking fitting pipeline total; do
+  grep -q "^$stage " "$TMP/out" || bad "bench text lacks the stage '$stage': $(cat "$TMP/out")"
+done
+grep -q "warm-up, excluded" "$TMP/out" || bad "bench text does not say the warm-up is excluded"
+grep -q "peak resident memory" "$TMP/out" || bad "bench text lacks the peak resident memory"
+grep -q "heap allocations per frame" "$TMP/out" || bad "bench text lacks the allocations"
+expect_ok "bench json" "$OPENSF" bench --input synthetic:still --frames 5 --warmup 2 --format json
+python3 - "$TMP/out" <<'PY' || bad "bench json is incomplete: $(cat "$TMP/out")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+stages = d["stages_ms"]
+for s in ("input", "segmentation", "geodesic", "features", "tracking", "fitting", "pipeline", "total"):
+    for k in ("median", "p95", "max"):
+        assert stages[s][k] >= 0, (s, k)
+    assert stages[s]["median"] <= stages[s]["p95"] <= stages[s]["max"], s
+assert d["frames_measured"] == 5 and d["warmup_frames_excluded"] == 2, d
+assert d["peak_resident_mib"] > 0 and d["fps"]["pipeline"] > 0
+a = d["pipeline_allocations_per_frame"]
+assert (isinstance(a, dict) and a["median"] >= 0) == d["allocation_counting"], a
+PY
+expect_error "bench --frames 0" "--frames" "$OPENSF" bench --input synthetic:still --frames 0
+expect_error "bench on a missing source" "does not exist" "$OPENSF" bench --input "$TMP/none"
+if [ -d "$SHARED/data/real/skeltrack" ]; then
+  # A 6-frame folder is played again until 20 frames are measured.
+  expect_ok "bench on the real frames" "$OPENSF" bench --input "$SHARED/data/real/skeltrack" --empty-background --frames 20 --warmup 6 --format json
+  python3 -c "import json; d=json.load(open('$TMP/out')); assert d['frames_measured']==20 and d['recording_rewinds']>=3 and d['frames_with_user']==20, d" \
+    || bad "bench on the real frames: $(cat "$TMP/out")"
+fi
+
 echo "$passed passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -253,13 +253,32 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
   auto* dist = out.distance_padded.ptr<float>(0);
   auto* pred = out.predecessor_padded.ptr<int>(0);
   const float max_dz = static_cast<float>(params_.geodesic.max_z_dist);
-  for (auto& b : buckets_) b.clear();
   const auto bucketOf = [](float d) { return static_cast<std::size_t>(d / kBucketWidth); };
+  // Entries are appended at a bucket's tail and read from its head: each
+  // bucket is visited first in, first out, including nodes pushed into the
+  // bucket being visited (edges shorter than a bucket).
+  entry_node_.clear();
+  entry_next_.clear();
+  const std::size_t grid = out.distance_padded.total();
+  if (entry_node_.capacity() < 4 * grid) {  // re-pushes are rare: four per node is ample
+    entry_node_.reserve(4 * grid);
+    entry_next_.reserve(4 * grid);
+  }
   std::size_t top = 0;  // one past the highest used bucket
   const auto push = [&](int j, float nd) {
     const std::size_t b = bucketOf(nd);
-    if (b >= buckets_.size()) buckets_.resize(b + 256);  // grows to the body's extent once
-    buckets_[b].push_back(j);
+    if (b >= bucket_head_.size()) {  // grows to the body's extent once
+      bucket_head_.resize(b + 256, -1);
+      bucket_tail_.resize(b + 256, -1);
+    }
+    const int e = static_cast<int>(entry_node_.size());
+    entry_node_.push_back(j);
+    entry_next_.push_back(-1);
+    if (bucket_tail_[b] < 0)
+      bucket_head_[b] = e;
+    else
+      entry_next_[static_cast<std::size_t>(bucket_tail_[b])] = e;
+    bucket_tail_[b] = e;
     top = std::max(top, b + 1);
   };
   std::size_t first = std::numeric_limits<std::size_t>::max();
@@ -268,14 +287,14 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
     first = std::min(first, bucketOf(dist[seed]));
   }
   for (std::size_t cur = first; cur < top; ++cur) {
-    // relax() may push into this same bucket (edges shorter than a bucket) or
-    // grow the bucket array: index afresh, never hold a reference.
-    for (std::size_t k = 0; k < buckets_[cur].size(); ++k) {
-      const int i = buckets_[cur][k];
+    // relax() may append to this very bucket: read the next link only after it.
+    for (int e = bucket_head_[cur]; e >= 0; e = entry_next_[static_cast<std::size_t>(e)]) {
+      const int i = entry_node_[static_cast<std::size_t>(e)];
       const float di = dist[i];
       if (bucketOf(di) != cur) continue;  // stale: improved into a bucket already handled
       relax(i, di, pts, dist, pred, offsets_, max_dz, push);
     }
+    bucket_head_[cur] = bucket_tail_[cur] = -1;  // empty for the next run
   }
 }
 

@@ -85,7 +85,10 @@ class GeodesicMapper {
   RayTable rays_;
   std::vector<int> offsets_;
   std::vector<std::pair<float, int>> heap_;
-  std::vector<std::vector<int>> buckets_;
+  // Bucket queue as FIFO lists in flat arrays (no vector per bucket, so a
+  // frame with a fuller bucket than any before allocates nothing).
+  std::vector<int> bucket_head_, bucket_tail_;  // entry index per bucket, -1 = empty
+  std::vector<int> entry_node_, entry_next_;
   std::vector<int> seeds_;
   std::vector<int> component_;
   std::vector<int> island_;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <Eigen/Eigenvalues>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace opensf {
@@ -23,6 +25,18 @@ constexpr float kFloorMinNormalY = 0.8f;  // |n.y|: the floor faces up within ~3
 constexpr float kFloorMaxNormalX = 0.35f; // |n.x|: and the camera is not rolled much
 constexpr int kFloorIterations = 150;
 constexpr int kFloorSamples = 3000;
+
+// The first u in [u, end) with a non-zero label, end if none; eight
+// labels at a time across the empty parts of a row.
+inline int nextLabelled(const std::uint8_t* labels, int u, int end) {
+  for (; u + 8 <= end; u += 8) {
+    std::uint64_t eight;
+    std::memcpy(&eight, labels + u, sizeof eight);
+    if (eight != 0) break;
+  }
+  while (u < end && labels[u] == 0) ++u;
+  return u;
+}
 
 // How near a shadow-cut part must be to the user's outline to belong to it.
 int gapFor(int width) { return std::max(4, width / 50); }
@@ -77,13 +91,51 @@ void Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat
       continue;
     }
     const auto* b = background.ptr<std::uint16_t>(v);
-    // Branch-free so it vectorises. A background pixel with no reading cannot
-    // mask anything (the manual's frames are background-removed: their zeros
-    // mean "never seen").
-    for (int u = 0; u < depth.cols; ++u) {
+    // A background pixel with no reading cannot mask anything (the manual's
+    // frames are background-removed: their zeros mean "never seen").
+    int u = 0;
+#if CV_SIMD128
+    // 16 pixels at a time: GCC does not vectorise the scalar loop below for
+    // the baseline x86-64 target (no unsigned 16-bit compare in SSE2).
+    const cv::v_uint16x8 zero = cv::v_setzero_u16(), vthr = cv::v_setall_u16(thr);
+    const auto fore8 = [&](int at) {
+      const cv::v_uint16x8 dv = cv::v_load(d + at), bv = cv::v_load(b + at);
+      return (dv != zero) & ((bv == zero) | (cv::v_absdiff(dv, bv) > vthr));
+    };
+    for (; u + 16 <= depth.cols; u += 16) cv::v_store(f + u, cv::v_pack(fore8(u), fore8(u + 8)));
+#endif
+    for (; u < depth.cols; ++u) {
       const std::uint16_t diff = d[u] > b[u] ? d[u] - b[u] : b[u] - d[u];
       const bool fore = (d[u] != 0) & ((b[u] == 0) | (diff > thr));
       f[u] = static_cast<std::uint8_t>(-static_cast<int>(fore));
+    }
+  }
+}
+
+void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst) {
+  // cv::erode with a k x k rectangle (anchor at the centre, the image border
+  // never erodes), as two separable minimum passes, inside `roi` only; cv::erode
+  // builds a filter engine, with its allocations, on every call.
+  const int w = src.cols, h = src.rows, a = k / 2;
+  row_.assign(static_cast<std::size_t>(w + 2 * k), 255);  // 255 beyond the border: it never wins a minimum
+  row_min_.create(h, w);
+  const int y0 = std::max(0, roi.y - a), y1 = std::min(h, roi.y + roi.height - a + k);
+  for (int y = y0; y < y1; ++y) {
+    std::copy_n(src.ptr<std::uint8_t>(y), w, row_.data() + k);
+    const std::uint8_t* r = row_.data() + k - a;
+    auto* out = row_min_.ptr<std::uint8_t>(y);
+    for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = r[u];
+    for (int dx = 1; dx < k; ++dx)
+      for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = std::min(out[u], r[u + dx]);
+  }
+  for (int v = roi.y; v < roi.y + roi.height; ++v) {
+    auto* out = dst.ptr<std::uint8_t>(v);
+    std::fill(out + roi.x, out + roi.x + roi.width, std::uint8_t{255});
+    for (int dy = 0; dy < k; ++dy) {
+      const int y = v - a + dy;
+      if (y < 0 || y >= h) continue;
+      const auto* in = row_min_.ptr<std::uint8_t>(y);
+      for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = std::min(out[u], in[u]);
     }
   }
 }
@@ -266,7 +318,8 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
 }
 
 void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out) {
-  out.contours.clear();
+  // out.contours is not cleared here: findContours resizes it and refills
+  // the inner vectors, which keep their capacity from the last frame.
   out.users.clear();
   out.points.clear();
   out.user_id = 0;
@@ -274,6 +327,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   out.centroid = {0, 0};
   out.floor = {};
   if (depth.empty()) {
+    out.contours.clear();
     out.foreground.release();
     out.user_map.release();
     out.user_mask.release();
@@ -291,20 +345,39 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   else
     thresholdAgainstBackground(depth, background, out.foreground);
 
-  // Erode (a defined rectangle: the 2012 kernel was uninitialised), then median.
+  // Erode, median and contours only where there is foreground: its bounding
+  // box plus the filters' reach. Both filters turn an all-zero window into
+  // zero, and the box's margin is zero too, so the result is the whole
+  // frame's, bit for bit, at a fraction of the cost (a person is a small part
+  // of the frame).
   const int median = params_.segmentation.median_blur_size;
-  if (!kernel_.empty()) {
-    cv::erode(out.foreground, eroded_, kernel_);
-    if (median > 1)
-      cv::medianBlur(eroded_, out.foreground, median);
-    else
-      eroded_.copyTo(out.foreground);
-  } else if (median > 1) {
-    out.foreground.copyTo(eroded_);
-    cv::medianBlur(eroded_, out.foreground, median);
+  const cv::Rect frame_rect(0, 0, w, h);
+  cv::Rect roi = cv::boundingRect(out.foreground);
+  if (!roi.empty()) {
+    const int pad = std::max(kernel_.cols, 1) / 2 + std::max(median, 1) / 2 + 2;
+    roi = cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad) & frame_rect;
   }
-
-  cv::findContours(out.foreground, out.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  // Zero outside the box, as the whole frame's erosion is there (a filter
+  // may read past the box's edge into its parent).
+  eroded_.create(h, w);
+  eroded_.setTo(0);
+  if (!roi.empty()) {
+    // Erode (a defined rectangle: the 2012 kernel was uninitialised), then median.
+    cv::Mat1b fg = out.foreground(roi), eroded = eroded_(roi);
+    if (!kernel_.empty()) {
+      erodeRect(out.foreground, roi, params_.segmentation.eroding_size, eroded_);
+      if (median > 1)
+        cv::medianBlur(eroded, fg, median);
+      else
+        eroded.copyTo(fg);
+    } else if (median > 1) {
+      fg.copyTo(eroded);
+      cv::medianBlur(eroded, fg, median);
+    }
+    cv::findContours(fg, out.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+  } else {
+    out.contours.clear();
+  }
   const std::size_t min_points =
       static_cast<std::size_t>(w) * h / static_cast<std::size_t>(std::max(1, params_.segmentation.contours_factor));
   int n = 0;
@@ -328,19 +401,37 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     if (is_candidate_[i]) area |= cv::boundingRect(out.contours[i]);
   area = area.empty() ? cv::Rect() : cv::Rect(area.x - gapFor(w), area.y - gapFor(w), area.width + 2 * gapFor(w),
                                               area.height + 2 * gapFor(w)) & cv::Rect(0, 0, w, h);
-  // One pass: pixels, centroid and overlap with last frame's ids per candidate.
+  // One pass: pixels, centroid and overlap with last frame's ids per
+  // candidate. Unlabelled pixels are skipped eight at a time; along a run of
+  // one label the sums stay in registers (integers: the same sums exactly),
+  // and the overlap is counted per run of one previous id.
   const bool have_previous = previous_map_.size() == depth.size();
   for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
     const auto* d = depth.ptr<std::uint16_t>(v);
     const auto* prev = have_previous ? previous_map_.ptr<std::uint8_t>(v) : nullptr;
-    for (int u = area.x; u < area.x + area.width; ++u) {
-      if (l[u] == 0 || d[u] == 0) continue;
-      const auto c = static_cast<std::size_t>(l[u] - 1);
-      ++candidates_[c].pixels;
-      sum_u_[c] += u;
-      sum_v_[c] += v;
-      if (prev) ++overlap_[c][prev[u]];
+    const int end = area.x + area.width;
+    for (int u = nextLabelled(l, area.x, end); u < end; u = nextLabelled(l, u, end)) {
+      const std::uint8_t label = l[u];
+      const auto c = static_cast<std::size_t>(label - 1);
+      long long count = 0, sum_u = 0;
+      int prev_id = -1, prev_run = 0;
+      for (; u < end && l[u] == label; ++u) {
+        if (d[u] == 0) continue;
+        ++count;
+        sum_u += u;
+        if (!prev) continue;
+        if (prev[u] != prev_id) {
+          if (prev_id >= 0) overlap_[c][static_cast<std::size_t>(prev_id)] += prev_run;
+          prev_id = prev[u];
+          prev_run = 0;
+        }
+        ++prev_run;
+      }
+      if (prev_id >= 0) overlap_[c][static_cast<std::size_t>(prev_id)] += prev_run;
+      candidates_[c].pixels += static_cast<int>(count);
+      sum_u_[c] += static_cast<double>(sum_u);
+      sum_v_[c] += static_cast<double>(count * v);
     }
   }
   assignIds(n);
@@ -380,7 +471,9 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     auto* map = out.user_map.ptr<std::uint8_t>(v);
     auto* mask = out.user_mask.ptr<std::uint8_t>(v);
     const float ry = rays_.ry(v);
-    for (int u = area.x; u < area.x + area.width; ++u) {
+    // Unlabelled pixels are nobody: already zero in the map and the mask.
+    const int end = area.x + area.width;
+    for (int u = nextLabelled(l, area.x, end); u < end; u = nextLabelled(l, u + 1, end)) {
       const auto id = d[u] != 0 ? static_cast<std::uint8_t>(id_of_label_[l[u]]) : std::uint8_t{0};
       map[u] = id;
       const bool user = id != 0 && id == tracked_id;

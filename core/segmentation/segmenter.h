@@ -76,6 +76,7 @@ class Segmenter {
  private:
   void thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
   void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);
+  void erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst);
   void findFloor(const cv::Mat1w& depth, FloorPlane& floor);
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1w& depth,
                    const CameraIntrinsics& camera);
@@ -86,6 +87,8 @@ class Segmenter {
   BackgroundModel background_;
   RayTable rays_;
   cv::Mat1b eroded_;
+  cv::Mat1b row_min_;                // the erosion's horizontal pass
+  std::vector<std::uint8_t> row_;    // one input row with a 255 border
   cv::Mat1b labels_;       // candidate index + 1 per filled contour
   cv::Mat1b previous_map_;
   cv::Mat kernel_;

@@ -12,6 +12,7 @@
 
 #include "core/io/depth_png.h"
 #include "core/pipeline/pipeline.h"
+#include "core/synthetic/synthetic_source.h"
 
 // The replacement new/delete below pair malloc with free; GCC cannot see the
 // replacement when it inlines library code and warns of a mismatch.
@@ -142,5 +143,42 @@ void BM_PipelineSegmentationToTracking(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_PipelineSegmentationToTracking)->Unit(benchmark::kMillisecond);
+
+// The same pipeline on synthetic frames (needs nothing from ../shared): 100
+// frames of the demo with the person in view, rendered once, after the
+// empty room as the first (background) frame.
+void BM_PipelineSyntheticDemo(benchmark::State& state) {
+  static const std::vector<cv::Mat1w> frames = [] {
+    std::vector<cv::Mat1w> out;
+    auto source = openSyntheticSource("synthetic:demo", {});
+    Frame frame;
+    source->render(0, frame);  // the empty room
+    out.push_back(frame.depth.clone());
+    for (std::int64_t i = 150; i < 250; ++i) {
+      source->render(i, frame);
+      out.push_back(frame.depth.clone());
+    }
+    return out;
+  }();
+  Pipeline pipeline(defaults(), kCamera);
+  Frame frame;
+  FrameResult r;
+  frame.depth = frames[0];
+  pipeline.process(frame, r);
+  const std::size_t n = frames.size() - 1;
+  for (std::size_t i = 0; i < 2 * n; ++i) {  // warm-up
+    frame.depth = frames[1 + i % n];
+    pipeline.process(frame, r);
+  }
+  std::size_t i = 0;
+  const long long before = g_allocations.load();
+  for (auto _ : state) {
+    frame.depth = frames[1 + i++ % n];
+    pipeline.process(frame, r);
+  }
+  state.counters["allocs"] = benchmark::Counter(static_cast<double>(g_allocations.load() - before),
+                                                benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_PipelineSyntheticDemo)->Unit(benchmark::kMillisecond);
 
 }  // namespace
