@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/util/mat_fill.h"
+
 namespace opensf {
 
 cv::Point FeatureDetector::climb(const GeodesicMap& map, cv::Point start) const {
@@ -37,7 +39,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   const int rw = std::max(1, params_.iso_patch_resizing.width);
   const int rh = std::max(1, params_.iso_patch_resizing.height);
   out.patches.create(rh, rw);
-  out.patches.setTo(-1);
+  fillMat(out.patches, -1);
   if (!map.valid()) return;
 
   out.has_torso = true;

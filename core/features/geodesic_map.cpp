@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/util/mat_fill.h"
+
 namespace opensf {
 namespace {
 
@@ -60,9 +62,9 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   out.predecessor_padded.create(h + 2, stride);
   out.points_padded.create(h + 2, stride);
   out.islands.create(h, w);
-  out.distance_padded.setTo(-1.0f);
-  out.predecessor_padded.setTo(-1);
-  out.points_padded.setTo(cv::Scalar::all(0));
+  fillMat(out.distance_padded, -1.0f);
+  fillMat(out.predecessor_padded, -1);
+  fillMat(out.points_padded, cv::Vec3f(0, 0, 0));
 
   offsets_.clear();
   offsets_.insert(offsets_.end(), {-1, 1, -stride, stride});

@@ -8,6 +8,8 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/util/mat_fill.h"
+
 namespace opensf {
 namespace {
 
@@ -36,6 +38,15 @@ inline int nextLabelled(const std::uint8_t* labels, int u, int end) {
   }
   while (u < end && labels[u] == 0) ++u;
   return u;
+}
+
+// cv::drawContours(..., FILLED) of one contour: the same polygon fill
+// (cv::fillPoly, 8-connected edges), without building a CvSeq and its
+// storage on every call.
+void fillContour(cv::Mat1b& image, const std::vector<cv::Point>& contour, std::uint8_t value) {
+  const cv::Point* points = contour.data();
+  const int count = static_cast<int>(contour.size());
+  cv::fillPoly(image, &points, &count, 1, cv::Scalar(value), cv::LINE_8);
 }
 
 // How near a shadow-cut part must be to the user's outline to belong to it.
@@ -313,7 +324,7 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
         const cv::Point d = part[a] - outline[b];
         near = d.x * d.x + d.y * d.y <= gap * gap;
       }
-    if (near) cv::drawContours(labels_, out.contours, static_cast<int>(i), cv::Scalar(label), cv::FILLED);
+    if (near) fillContour(labels_, part, label);
   }
 }
 
@@ -360,7 +371,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   // Zero outside the box, as the whole frame's erosion is there (a filter
   // may read past the box's edge into its parent).
   eroded_.create(h, w);
-  eroded_.setTo(0);
+  fillMat(eroded_, std::uint8_t{0});
   if (!roi.empty()) {
     // Erode (a defined rectangle: the 2012 kernel was uninitialised), then median.
     cv::Mat1b fg = out.foreground(roi), eroded = eroded_(roi);
@@ -383,11 +394,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   int n = 0;
   is_candidate_.assign(out.contours.size(), 0);
   labels_.create(h, w);
-  labels_.setTo(0);
+  fillMat(labels_, std::uint8_t{0});
   for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
     if (contour.size() < min_points || !personSized(contour, depth, camera)) continue;
-    cv::drawContours(labels_, out.contours, i, cv::Scalar(n + 1), cv::FILLED);
+    fillContour(labels_, contour, static_cast<std::uint8_t>(n + 1));
     is_candidate_[static_cast<std::size_t>(i)] = 1;
     candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};
     overlap_[static_cast<std::size_t>(n)].fill(0);
@@ -462,8 +473,8 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
-  out.user_map.setTo(0);
-  out.user_mask.setTo(0);
+  fillMat(out.user_map, std::uint8_t{0});
+  fillMat(out.user_mask, std::uint8_t{0});
   out.points.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));  // once: then never grows
   for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);

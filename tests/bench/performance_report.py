@@ -81,6 +81,9 @@ def opensf_bench(opensf, source, frames, warmup, extra):
 
 
 def callgrind_per_frame(opensf, source, extra, frames=(20, 60), warmup=10):
+    # The synthetic clips start with the person walking in: warm up past that.
+    if source.startswith("synthetic:") and warmup == 10:
+        warmup = 150
     """Instructions per frame inside Pipeline::process, steady state: the
     difference of two runs of different length, so start-up and warm-up cancel."""
     if not shutil.which("valgrind"):
@@ -104,7 +107,7 @@ def callgrind_per_frame(opensf, source, extra, frames=(20, 60), warmup=10):
 
 def callgrind_command(source, extra):
     parts = ["valgrind --tool=callgrind --toggle-collect='opensf::Pipeline::process*'",
-             "build/release/app/opensf bench --input", source, "--frames N --warmup 10"] + extra
+             "build/release/app/opensf bench --input", source, "--frames N --warmup 150"] + extra
     return " ".join(parts)
 
 
@@ -188,8 +191,8 @@ def write_page(args):
     w("## Instructions per frame (callgrind)")
     w("")
     w("Instructions executed inside `Pipeline::process` per frame in steady state: two callgrind runs of 20 and"
-      " 60 measured frames (after 10 warm-up), the difference divided by 40, so start-up cancels. Stable on a busy"
-      " machine, unlike milliseconds.")
+      " 60 measured frames (after 10 warm-up frames, 150 for a synthetic clip so the person is in view), the"
+      " difference divided by 40, so start-up cancels. Stable on a busy machine, unlike milliseconds.")
     w("")
     w("| source | instructions per frame |")
     w("| --- | --- |")
