@@ -39,5 +39,6 @@ void addCommandDevices(CLI::App& app);
 void addCommandFeatures(CLI::App& app);
 void addCommandSegment(CLI::App& app);
 void addCommandEval(CLI::App& app);
+void addCommandBench(CLI::App& app);
 
 }  // namespace opensf::cli

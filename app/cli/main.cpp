@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   opensf::cli::addCommandFeatures(app);
   opensf::cli::addCommandSegment(app);
   opensf::cli::addCommandEval(app);
+  opensf::cli::addCommandBench(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
