@@ -428,7 +428,11 @@ void RecordingWriter::close() {
   closed_ = true;
   if (frames_file_) std::fclose(frames_file_);
   frames_file_ = nullptr;
-  writeHeader(true);
+  // After a write error (a full disk) the header keeps saying "not closed":
+  // fclose may still have flushed the tail of a frame line that failed, so
+  // only the reader can count the complete frames, and a frame_count here
+  // could contradict frames.jsonl and make the whole recording unreadable.
+  if (!failed_) writeHeader(true);
 }
 
 }  // namespace opensf

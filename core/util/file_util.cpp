@@ -26,10 +26,15 @@ void writeFileAtomically(const std::filesystem::path& file, const std::string& c
   temp += ".tmp";
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write " + temp.string() + ": " + std::strerror(errno));
-    out << content;
-    out.flush();
-    if (!out) throw Error("cannot write " + temp.string() + ": " + std::strerror(errno));
+    if (out) out << content;
+    if (out) out.flush();
+    if (!out) {
+      // Name the file the caller asked for (the temporary is ours) and leave no half file behind.
+      const std::string why = std::strerror(errno);
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw Error("cannot write " + file.string() + ": " + why);
+    }
   }
   std::error_code ec;
   std::filesystem::rename(temp, file, ec);
