@@ -27,6 +27,7 @@ add_library(opensf_core STATIC
   sources/freenect_source.cpp
   sources/openni_source.cpp
   sources/source_factory.cpp
+  sources/live_source.cpp
   segmentation/background_model.cpp
   segmentation/segmenter.cpp
   features/geodesic_map.cpp

@@ -61,7 +61,10 @@ void addCommandRecord(CLI::App& app) {
     }
 
     PlaybackParams playback = params.playback;
-    if (info.frame_count >= 0) playback.speed = 0;  // a recording is copied as fast as the disk allows
+    if (info.frame_count >= 0) {
+      playback.speed = 0;         // a recording is copied as fast as the disk allows,
+      playback.repeat = false;    // once (a repeat would send the timestamps backwards)
+    }
     BackgroundRecorder recorder(*out, {info.name, info.intrinsics, info.fps, presetToJson(params)});
     Prefetcher prefetcher(*source, playback);
     long long count = 0;
@@ -80,8 +83,18 @@ void addCommandRecord(CLI::App& app) {
     }
     prefetcher.stop();
     const auto stats = recorder.stop();
+    // Every frame the camera delivered is written or counted: the capture
+    // queue drops for a slow reader, the recorder for a slow disk.
+    const auto not_read = static_cast<long long>(prefetcher.dropped());
     std::cout << "recorded " << stats.written << " frames to " << *out;
-    if (stats.dropped > 0) std::cout << " (" << stats.dropped << " dropped: the disk could not keep up)";
+    if (stats.dropped > 0 || not_read > 0) {
+      std::cout << " (" << stats.dropped + not_read << " dropped:";
+      if (stats.dropped > 0)
+        std::cout << " " << stats.dropped << (stats.error.empty() ? " while the disk was behind" : " after the write error");
+      if (stats.dropped > 0 && not_read > 0) std::cout << ",";
+      if (not_read > 0) std::cout << " " << not_read << " not read from the camera in time";
+      std::cout << ")";
+    }
     std::cout << "\n";
     if (!stats.error.empty()) throw Error("recording stopped early: " + stats.error);
     if (!stopped_by.empty()) throw Error("the source stopped: " + stopped_by + " (the recording keeps what came before)");

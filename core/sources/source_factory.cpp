@@ -5,6 +5,7 @@
 #include "core/sources/freenect_source.h"
 #include "core/sources/openni_source.h"
 #include "core/sources/recording_source.h"
+#include "core/sources/live_source.h"
 #include "core/synthetic/synthetic_source.h"
 #include "core/util/error.h"
 
@@ -34,6 +35,8 @@ const std::vector<SourceKind>& sourceKinds() {
       {"openni[:INDEX|URI]", "a live OpenNI2 device (the first, by index, or by URI; openni:Dummy is OpenNI2's test device)"},
       {"freenect[:INDEX]", "a live Kinect v1 through libfreenect"},
       {"synthetic[:CLIP]", "the built-in synthetic scene (default clip: demo; CLIP may be a .json file)"},
+      {"live:SOURCE", "SOURCE as an endless live camera at its frame rate (soak runs, the live code paths)"},
+      {"unplug:N:SOURCE", "SOURCE as a live camera unplugged after N frames (a fault, for tests)"},
   };
   return kinds;
 }
@@ -41,6 +44,16 @@ const std::vector<SourceKind>& sourceKinds() {
 std::unique_ptr<Source> openSource(const std::string& name, const ParamSet& params) {
   if (name.empty()) throw Error("no source named (expected a folder, FILE.oni, openni, freenect or synthetic)");
   if (isKind(name, "synthetic")) return openSyntheticSource(name, params.synthetic);
+  if (isKind(name, "live")) return std::make_unique<LiveSource>(openSource(argumentOf(name, "live"), params), name);
+  if (isKind(name, "unplug")) {
+    const std::string rest = argumentOf(name, "unplug");
+    const auto colon = rest.find(':');
+    const std::string count = rest.substr(0, colon);
+    if (colon == std::string::npos || count.empty() || count.size() > 9 ||
+        count.find_first_not_of("0123456789") != std::string::npos)
+      throw Error("source '" + name + "': expected unplug:N:SOURCE with N a number of frames (unplug:30:synthetic)");
+    return std::make_unique<LiveSource>(openSource(rest.substr(colon + 1), params), name, std::stoll(count));
+  }
   if (isKind(name, "openni")) return std::make_unique<OpenNIDeviceSource>(argumentOf(name, "openni"), params.openni);
   if (isKind(name, "freenect")) {
     const std::string index = argumentOf(name, "freenect");
