@@ -173,7 +173,9 @@ void TrackingSession::handle(const SessionCommand& command) {
 }
 
 void TrackingSession::openNamed(const std::string& name) {
-  auto source = openSource(name);  // throws before anything changes: the old source stays usable
+  // With the session's parameters (synthetic.*, device settings); throws
+  // before anything changes, so the old source stays usable.
+  auto source = openSource(name, params_);
   auto pipeline = std::make_unique<Pipeline>(params_, source->info().intrinsics);
   source_ = std::move(source);
   pipeline_ = std::move(pipeline);
