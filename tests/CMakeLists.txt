@@ -18,6 +18,8 @@ add_executable(opensf_tests
   test_session.cpp
   test_support.cpp
   test_synthetic.cpp
+  test_faults.cpp
+  test_threads.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
 target_compile_definitions(opensf_tests PRIVATE
@@ -44,6 +46,9 @@ if(OPENSF_BUILD_BENCH)
 endif()
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:opensf> ${OPENSF_SHARED_DIR})
 set_tests_properties(cli.end_to_end PROPERTIES TIMEOUT 120)
+# kill -9, an unplugged camera and a full disk through `opensf record`.
+add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults_test.sh $<TARGET_FILE:opensf>)
+set_tests_properties(cli.faults PROPERTIES TIMEOUT 180)
 
 # Device tests without a camera (OpenNI2's Dummy device, libfreenect's fakenect).
 add_executable(opensf_device_tests test_devices.cpp test_support.cpp)
