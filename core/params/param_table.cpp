@@ -13,6 +13,9 @@ template <class... Ts>
 struct Overloaded : Ts... {
   using Ts::operator()...;
 };
+// clang 14 has no aggregate deduction (C++20 P1816) yet: the guide says it.
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
 
 ParamType typeOf(ParamRef ref) {
   switch (ref.index()) {
