@@ -1,6 +1,7 @@
 add_executable(opensf
   cli/main.cpp
   cli/cli_common.cpp
+  cli/param_options.cpp
   cli/params_command.cpp
   cli/info_command.cpp
   cli/convert_command.cpp

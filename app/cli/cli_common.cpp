@@ -1,26 +1,9 @@
 #include "cli/cli_common.h"
 
-#include "core/params/param_table.h"
-#include "core/params/preset.h"
 #include "core/pipeline/pipeline.h"
 #include "core/sources/prefetcher.h"
 
 namespace opensf::cli {
-
-void ParamOptions::addTo(CLI::App& command) {
-  command.add_option("--preset", preset_file, "JSON preset of parameter values");
-  command.add_option("--set", settings, "Set a parameter: key=value (repeatable; see opensf params)")
-      ->take_all()
-      ->allow_extra_args(false);
-}
-
-ParamSet ParamOptions::resolve() const {
-  ParamSet params;
-  if (!preset_file.empty()) loadPreset(preset_file, params);
-  ParamTable table(params);
-  for (const auto& s : settings) table.setFromText(s);
-  return params;
-}
 
 long long trackFrames(Source& source, const ParamSet& params, long long frames,
                       const std::function<void(const FrameResult&)>& each) {
