@@ -20,6 +20,7 @@ add_executable(opensf_tests
   test_synthetic.cpp
   test_faults.cpp
   test_threads.cpp
+  test_fuzz_found.cpp
 )
 target_link_libraries(opensf_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
 target_compile_definitions(opensf_tests PRIVATE

@@ -229,7 +229,7 @@ RecordingIndex parseRecordingMetadata(std::string_view header_json, std::string_
   json header;
   try {
     header = json::parse(header_json);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1E999
     throw Error(where + " is not valid JSON: " + e.what());
   }
   if (!header.is_object()) throw Error(where + ": expected a JSON object");
@@ -265,7 +265,7 @@ RecordingIndex parseRecordingMetadata(std::string_view header_json, std::string_
     json j;
     try {
       j = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
       throw Error(lw + " is not valid JSON: " + e.what());
     }
     RecordedFrame f;

@@ -102,15 +102,18 @@ void savePreset(const std::filesystem::path& file, ParamSet& params) {
   writeFileAtomically(file, presetToJson(params).dump(2) + "\n");
 }
 
-void loadPreset(const std::filesystem::path& file, ParamSet& params) {
-  const std::string text = readTextFile(file, "preset");
+void applyPresetText(std::string_view text, ParamSet& params, const std::string& origin) {
   nlohmann::json preset;
   try {
     preset = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error("preset " + file.string() + " is not valid JSON: " + e.what());
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1E999
+    throw Error(origin + " is not valid JSON: " + e.what());
   }
-  applyPreset(preset, params, "preset " + file.string());
+  applyPreset(preset, params, origin);
+}
+
+void loadPreset(const std::filesystem::path& file, ParamSet& params) {
+  applyPresetText(readTextFile(file, "preset"), params, "preset " + file.string());
 }
 
 }  // namespace opensf

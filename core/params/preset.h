@@ -4,6 +4,7 @@
 // first and applies nothing from a bad file, naming every problem.
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -16,6 +17,9 @@ nlohmann::json presetToJson(ParamSet& params);
 // Error listing each unknown key, type mismatch and out-of-range value.
 // `origin` names the file (or "preset") in the message.
 void applyPreset(const nlohmann::json& preset, ParamSet& params, const std::string& origin);
+
+// JSON text, as loadPreset reads it from a file (exposed for the fuzzer).
+void applyPresetText(std::string_view text, ParamSet& params, const std::string& origin);
 
 void savePreset(const std::filesystem::path& file, ParamSet& params);
 void loadPreset(const std::filesystem::path& file, ParamSet& params);

@@ -219,7 +219,7 @@ MotionClip parseMotionClip(std::string_view json_text, const std::string& origin
   json root;
   try {
     root = json::parse(json_text.begin(), json_text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1E999
     throw Error("motion clip " + origin + ": not valid JSON: " + e.what());
   }
   return parseClipJson(root, origin, std::filesystem::path(origin).stem().string());

@@ -1,6 +1,6 @@
-// The preset loader: JSON text parsed and applied to a ParamSet, as
-// loadPreset does with a file. A bad preset may only throw opensf::Error and
-// must leave the parameters untouched.
+// The preset loader: JSON text applied to a ParamSet through
+// applyPresetText, what loadPreset does with a file's content. A bad preset
+// may only throw opensf::Error and must leave the parameters untouched.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -15,14 +15,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   opensf::ParamSet params;
-  nlohmann::json preset;
   try {
-    preset = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    return 0;  // loadPreset turns this into an Error naming the file
-  }
-  try {
-    opensf::applyPreset(preset, params, "fuzz");
+    opensf::applyPresetText(text, params, "fuzz");
   } catch (const opensf::Error&) {
     // Nothing applied: every value must still be its default.
     opensf::ParamSet defaults;
