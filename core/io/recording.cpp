@@ -229,7 +229,7 @@ RecordingIndex parseRecordingMetadata(std::string_view header_json, std::string_
   json header;
   try {
     header = json::parse(header_json);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1E999
     throw Error(where + " is not valid JSON: " + e.what());
   }
   if (!header.is_object()) throw Error(where + ": expected a JSON object");
@@ -265,7 +265,7 @@ RecordingIndex parseRecordingMetadata(std::string_view header_json, std::string_
     json j;
     try {
       j = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
       throw Error(lw + " is not valid JSON: " + e.what());
     }
     RecordedFrame f;
@@ -428,7 +428,11 @@ void RecordingWriter::close() {
   closed_ = true;
   if (frames_file_) std::fclose(frames_file_);
   frames_file_ = nullptr;
-  writeHeader(true);
+  // After a write error (a full disk) the header keeps saying "not closed":
+  // fclose may still have flushed the tail of a frame line that failed, so
+  // only the reader can count the complete frames, and a frame_count here
+  // could contradict frames.jsonl and make the whole recording unreadable.
+  if (!failed_) writeHeader(true);
 }
 
 }  // namespace opensf
