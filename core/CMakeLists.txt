@@ -41,6 +41,7 @@ add_library(opensf_core STATIC
   synthetic/synthetic_source.cpp
   ${OPENSF_EMBEDDED_MOTIONS}
   session/tracking_session.cpp
+  session/state_cache.cpp
   session/script.cpp
 )
 find_package(Threads REQUIRED)  # the tracking session's thread

@@ -113,6 +113,17 @@ ScriptStep parseLine(const std::string& line) {
       command(command::SavePreset{file});
     else
       throw Error("'preset' takes load FILE or save FILE, got '" + rest + "'");
+  } else if (verb == "record") {
+    const auto [what, folder] = splitVerb(rest);
+    if (what == "start") {
+      requireArgument("record start", folder, "a new folder");
+      command(command::StartRecording{folder});
+    } else if (what == "stop") {
+      requireNoArgument("record stop", folder);
+      command(command::StopRecording{});
+    } else {
+      throw Error("'record' takes start FOLDER or stop, got '" + rest + "'");
+    }
   } else if (verb == "wait") {
     requireArgument(verb, rest, "a number of frames or milliseconds (wait 3, wait 200ms)");
     if (rest.size() > 2 && rest.ends_with("ms")) {
@@ -150,7 +161,7 @@ ScriptStep parseLine(const std::string& line) {
     step.kind = ScriptStep::Kind::Quit;
   } else {
     throw Error("unknown command '" + verb +
-                "' (expected open, play, pause, step, seek, first, last, speed, repeat, set, preset, wait, "
+                "' (expected open, play, pause, step, seek, first, last, speed, repeat, set, preset, record, wait, "
                 "screenshot, expect, quit)");
   }
   return step;

@@ -11,6 +11,8 @@
 //   repeat on|off
 //   set KEY=VALUE          set a parameter, checked like --set
 //   preset load|save FILE
+//   record start FOLDER    record every new frame shown into a new folder
+//   record stop            (an open after it sees every frame written)
 //   wait N | wait Nms      N UI frames / N milliseconds
 //   screenshot FILE        save the window as PNG
 //   expect frame I         fail unless frame I is on show

@@ -25,11 +25,16 @@ struct LoadPreset { std::filesystem::path file; };
 struct SavePreset { std::filesystem::path file; };
 struct SetSpeed { double speed = 1.0; };     // <= 0: as fast as possible
 struct SetRepeat { bool repeat = false; };
+// Records every new frame shown from now on into `folder` (a new or empty
+// folder; the parameters in use are saved in its recording.json).
+struct StartRecording { std::filesystem::path folder; };
+struct StopRecording {};
 }  // namespace command
 
 using SessionCommand =
     std::variant<command::Open, command::Play, command::Pause, command::TogglePlay, command::Step,
                  command::Seek, command::First, command::Last, command::SetParam, command::LoadPreset,
-                 command::SavePreset, command::SetSpeed, command::SetRepeat>;
+                 command::SavePreset, command::SetSpeed, command::SetRepeat, command::StartRecording,
+                 command::StopRecording>;
 
 }  // namespace opensf

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <utility>
 
 #include "core/params/preset.h"
 #include "core/sources/source_factory.h"
@@ -28,8 +29,8 @@ Overloaded(F...) -> Overloaded<F...>;
 
 }  // namespace
 
-TrackingSession::TrackingSession(const ParamSet& params)
-    : params_(params), published_params_(params), thread_([this] { run(); }) {
+TrackingSession::TrackingSession(const ParamSet& params, StateCachePolicy state_cache)
+    : params_(params), states_(state_cache), published_params_(params), thread_([this] { run(); }) {
   std::lock_guard lock(publish_mutex_);  // the thread runs already
   status_.speed = params.playback.speed;
   status_.repeat = params.playback.repeat;
@@ -42,6 +43,8 @@ TrackingSession::~TrackingSession() {
   }
   queue_cv_.notify_all();
   thread_.join();
+  if (closer_.joinable()) closer_.join();
+  if (recorder_) recorder_->stop();
 }
 
 std::uint64_t TrackingSession::post(SessionCommand command) {
@@ -62,7 +65,14 @@ std::shared_ptr<const FrameResult> TrackingSession::latestResult() const {
 
 SessionStatus TrackingSession::status() const {
   std::lock_guard lock(publish_mutex_);
-  return status_;
+  SessionStatus status = status_;
+  if (recorder_) {
+    const BackgroundRecorder::Stats stats = recorder_->stats();
+    status.recording_written = stats.written;
+    status.recording_dropped = stats.dropped;
+    status.recording_seconds = std::chrono::duration<double>(Clock::now() - recording_started_).count();
+  }
+  return status;
 }
 
 ParamSet TrackingSession::params() const {
@@ -157,8 +167,8 @@ void TrackingSession::handle(const SessionCommand& command) {
                  [this](const command::LoadPreset& c) {
                    ParamSet loaded = params_;
                    loadPreset(c.file, loaded);  // checks everything before anything changes
-                   params_ = loaded;
-                   paramsChanged(true);
+                   const ParamSet before = std::exchange(params_, loaded);
+                   paramsChanged(true, before);
                    setPlaying(!params_.playback.pause);
                    note("loaded preset " + c.file.string());
                  },
@@ -168,18 +178,25 @@ void TrackingSession::handle(const SessionCommand& command) {
                  },
                  [this](const command::SetSpeed& c) { setParam("playback.speed", std::max(0.0, c.speed)); },
                  [this](const command::SetRepeat& c) { setParam("playback.repeat", c.repeat); },
+                 [this](const command::StartRecording& c) { startRecording(c.folder); },
+                 [this](const command::StopRecording&) { stopRecording(); },
              },
              command);
 }
 
 void TrackingSession::openNamed(const std::string& name) {
+  // A recording just stopped is complete before anything is opened (it may
+  // be the one opened).
+  if (closer_.joinable()) closer_.join();
   auto source = openSource(name);  // throws before anything changes: the old source stays usable
   auto pipeline = std::make_unique<Pipeline>(params_, source->info().intrinsics);
+  stopRecording();  // a recording holds one source's frames
   source_ = std::move(source);
   pipeline_ = std::move(pipeline);
   current_ = -1;
   current_timestamp_ = 0;
   next_sequential_ = 0;
+  states_.clear();
   prefetched_.reset();
   requested_ = 0;
   reprocess_ = false;
@@ -201,15 +218,24 @@ void TrackingSession::openNamed(const std::string& name) {
 }
 
 void TrackingSession::setParam(const std::string& key, const ParamValue& value) {
+  const ParamSet before = params_;
   ParamTable table(params_);
   table.set(key, value);  // checked: throws Error naming the key
   if (key == "playback.pause") setPlaying(!params_.playback.pause);
-  paramsChanged(!isPlaybackKey(key));
+  paramsChanged(!isPlaybackKey(key), before);
 }
 
-void TrackingSession::paramsChanged(bool affects_result) {
+void TrackingSession::paramsChanged(bool affects_result, const ParamSet& before) {
   if (affects_result && pipeline_) {
     pipeline_->setParams(params_);
+    // The kept states after the frame on show came from the old values. A
+    // background model of another kind cannot continue an old one's state at
+    // all (setParams() reset it): everything is rebuilt from frame 0.
+    if (params_.background.method != before.background.method ||
+        params_.background.median_frames != before.background.median_frames)
+      states_.clear();
+    else
+      states_.dropAfter(current_);
     // While playing the next frame shows the change anyway.
     if (!playing_) reprocess_ = true;
   }
@@ -283,15 +309,20 @@ void TrackingSession::showFrame(std::int64_t index) {
 
 // The pipeline must hold the temporal state it had just before frame `index`
 // on the first pass, so stepping back or re-processing gives the same result.
-// Pipeline has no saveState()/restoreState() yet, so this replays from frame 0
-// (or forward from where the state is): correct, O(index). It is the one place
-// to switch to state snapshots when they land. Note that a replay uses the
-// current parameters, as a snapshot taken with the old ones would not.
+// It starts from the nearest kept state at or before `index` (or from where
+// the pipeline is, when that is nearer, or from a reset at frame 0) and
+// replays the frames in between, keeping their states as it goes. A replay
+// uses the current parameters.
 void TrackingSession::prepareStateFor(std::int64_t index) {
   if (index == next_sequential_) return;
   RecordedSource* rec = recorded();
-  std::int64_t from = next_sequential_;
-  if (index < next_sequential_) {
+  std::int64_t from = 0;
+  const PipelineState* kept = states_.latestAtOrBefore(index, from);
+  if (next_sequential_ < index && (!kept || from <= next_sequential_)) {
+    from = next_sequential_;  // the pipeline is already on its way there
+  } else if (kept) {
+    pipeline_->restoreState(*kept);
+  } else {
     pipeline_->reset();
     from = 0;
   }
@@ -300,9 +331,17 @@ void TrackingSession::prepareStateFor(std::int64_t index) {
   for (std::int64_t i = from; i < index; ++i) {
     rec->seek(i);
     if (!rec->read(frame)) throw Error("could not read frame " + std::to_string(i) + " of " + rec->info().name);
+    keepState(i);
     pipeline_->process(frame, scratch);
+    ++frames_replayed_;
   }
   next_sequential_ = index;
+}
+
+// Recorded sources only: a live source never steps back.
+void TrackingSession::keepState(std::int64_t index) {
+  if (!recorded() || states_.contains(index) || !states_.wants(index, index)) return;
+  states_.store(index, pipeline_->saveState(), index);
 }
 
 bool TrackingSession::prefetchNext() {
@@ -350,7 +389,9 @@ void TrackingSession::advancePlayback() {
 
 void TrackingSession::processAndPublish(const Frame& frame) {
   auto result = std::make_shared<FrameResult>();
+  keepState(frame.index);
   pipeline_->process(frame, *result);
+  recordShown(frame);
   current_ = frame.index;
   current_timestamp_ = frame.timestamp;
   next_sequential_ = current_ + 1;
@@ -367,6 +408,62 @@ void TrackingSession::processAndPublish(const Frame& frame) {
   status_.timestamp = current_timestamp_;
   ++status_.frames_processed;
   status_.tracking_fps = playing_ ? static_cast<double>(shown_times_.size()) : 0.0;
+  status_.states_cached = states_.size();
+  status_.state_bytes = states_.bytes();
+  status_.frames_replayed = frames_replayed_;
+}
+
+void TrackingSession::startRecording(const std::filesystem::path& folder) {
+  if (!source_) throw Error("cannot record: no source is open");
+  if (recorder_) throw Error("already recording to " + recorder_->folder().string() + "; stop that first");
+  if (folder.empty()) throw Error("cannot record: no recording folder given");
+  const SourceInfo& info = source_->info();
+  // The writer opens (and checks) the folder here; its thread does the rest.
+  auto recorder = std::make_shared<BackgroundRecorder>(
+      folder, RecordingHeader{info.name, info.intrinsics, info.fps, presetToJson(params_)});
+  last_recorded_ = -1;
+  std::lock_guard lock(publish_mutex_);
+  recorder_ = std::move(recorder);
+  recording_started_ = Clock::now();
+  status_.recording = true;
+  status_.recording_folder = folder.string();
+  status_.recording_written = status_.recording_dropped = 0;
+  status_.recording_seconds = 0;
+  status_.message = "recording to " + folder.string();
+}
+
+void TrackingSession::stopRecording() {
+  std::shared_ptr<BackgroundRecorder> recorder;
+  {
+    std::lock_guard lock(publish_mutex_);
+    if (!recorder_) return;
+    recorder = std::move(recorder_);
+    status_.recording = false;
+    status_.recording_seconds = std::chrono::duration<double>(Clock::now() - recording_started_).count();
+  }
+  if (closer_.joinable()) closer_.join();  // the previous recording's close, long done
+  closer_ = std::thread([this, recorder] {
+    const BackgroundRecorder::Stats stats = recorder->stop();
+    std::lock_guard lock(publish_mutex_);
+    status_.recording_written = stats.written;
+    status_.recording_dropped = stats.dropped;
+    std::string text = "recorded " + std::to_string(stats.written) + " frames to " + recorder->folder().string();
+    if (stats.dropped > 0) text += " (" + std::to_string(stats.dropped) + " dropped: the disk could not keep up)";
+    status_.message = text;
+    if (!stats.error.empty()) {
+      status_.error = "recording stopped early: " + stats.error + " (the frames written before are kept)";
+      ++status_.error_count;
+    }
+  });
+}
+
+// Every new frame on show goes to the recorder without waiting: when the
+// writer is behind, the frame is dropped and counted.
+void TrackingSession::recordShown(const Frame& frame) {
+  if (!recorder_ || frame.index == last_recorded_) return;
+  recorder_->record(frame);
+  last_recorded_ = frame.index;
+  if (!recorder_->stats().error.empty()) stopRecording();  // a write error: closes and reports it
 }
 
 void TrackingSession::reportError(const std::string& message) {

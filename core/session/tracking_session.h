@@ -15,10 +15,12 @@
 #include <thread>
 #include <vector>
 
+#include "core/io/background_recorder.h"
 #include "core/pipeline/frame_result.h"
 #include "core/pipeline/param_set.h"
 #include "core/pipeline/pipeline.h"
 #include "core/session/session_command.h"
+#include "core/session/state_cache.h"
 #include "core/session/timing_history.h"
 #include "core/sources/source.h"
 
@@ -42,11 +44,21 @@ struct SessionStatus {
   std::string error;                   // the latest error, for the window
   std::uint64_t error_count = 0;       // bumped with every error
   std::string message;                 // the latest note ("saved preset ...")
+  // Temporal state kept for stepping back (see PipelineStateCache).
+  std::size_t states_cached = 0;
+  std::size_t state_bytes = 0;
+  std::uint64_t frames_replayed = 0;  // processed only to rebuild a state no cache entry held
+  // The recorder (the counts are read when status() is called).
+  bool recording = false;
+  std::string recording_folder;       // the current or the last recording
+  double recording_seconds = 0;       // since it started
+  std::int64_t recording_written = 0;
+  std::int64_t recording_dropped = 0;  // the writer was behind: never waited for
 };
 
 class TrackingSession {
  public:
-  explicit TrackingSession(const ParamSet& params = {});
+  explicit TrackingSession(const ParamSet& params = {}, StateCachePolicy state_cache = {});
   ~TrackingSession();
   TrackingSession(const TrackingSession&) = delete;
   TrackingSession& operator=(const TrackingSession&) = delete;
@@ -71,17 +83,21 @@ class TrackingSession {
   void handleBatch(std::deque<SessionCommand>& batch);
   void openNamed(const std::string& name);
   void setParam(const std::string& key, const ParamValue& value);
-  void paramsChanged(bool affects_result);
+  void paramsChanged(bool affects_result, const ParamSet& before);
   void setPlaying(bool playing);
   void stepBy(std::int64_t count);
   void requestFrame(std::int64_t index);
   void showRequestedFrame();
   void showFrame(std::int64_t index);
   void prepareStateFor(std::int64_t index);
+  void keepState(std::int64_t index);
   bool prefetchNext();
   void advancePlayback();
   std::optional<Clock::time_point> nextDue() const;
   void processAndPublish(const Frame& frame);
+  void startRecording(const std::filesystem::path& folder);
+  void stopRecording();
+  void recordShown(const Frame& frame);
   void reportError(const std::string& message);
   void note(const std::string& message);
   std::int64_t lastIndex() const;
@@ -97,9 +113,12 @@ class TrackingSession {
   std::optional<std::int64_t> requested_;  // frame to show once the batch is handled
   bool reprocess_ = false;             // a parameter changed: show the current frame again
   bool playing_ = false;
+  PipelineStateCache states_;         // recorded sources: the state before each frame, bounded
+  std::uint64_t frames_replayed_ = 0;
   std::optional<Frame> prefetched_;    // the next frame while playing, read ahead of its time
   Clock::time_point last_due_{};
   std::deque<Clock::time_point> shown_times_;  // for tracking_fps
+  std::int64_t last_recorded_ = -1;    // a frame shown again (re-processed) is not recorded twice
 
   // Shared with callers, under their mutexes.
   mutable std::mutex queue_mutex_;
@@ -114,6 +133,12 @@ class TrackingSession {
   SessionStatus status_;
   ParamSet published_params_;
   TimingHistory timings_;
+  // Written by the tracking thread under publish_mutex_; its stats() are
+  // read by status(). Stopping (flushing the queue) happens on closer_, so
+  // neither tracking nor the UI waits for the disk.
+  std::shared_ptr<BackgroundRecorder> recorder_;
+  Clock::time_point recording_started_{};
+  std::thread closer_;
 
   std::thread thread_;  // last: starts after everything above exists
 };
