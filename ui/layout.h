@@ -1,6 +1,7 @@
 #pragma once
 // The default window layout, in one place: a left column (source,
-// parameters), the depth and 3D views in the middle, timing and help on the
+// recorder, parameters), the 2D views (depth, segmentation, geodesic, features) as a
+// grid in the middle, the 3D view, timing, ground truth and help on the
 // right, the playback bar and status line along the bottom. Computed from the
 // display size so 1280x800 and bigger screens both start tidy.
 #include <string_view>

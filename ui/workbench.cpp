@@ -9,9 +9,14 @@
 
 #include "core/session/session_command.h"
 #include "ui/panels/depth_panel.h"
+#include "ui/panels/features_panel.h"
+#include "ui/panels/geodesic_panel.h"
+#include "ui/panels/ground_truth_panel.h"
 #include "ui/panels/help_window.h"
 #include "ui/panels/parameters_panel.h"
 #include "ui/panels/playback_bar.h"
+#include "ui/panels/recorder_panel.h"
+#include "ui/panels/segmentation_panel.h"
 #include "ui/panels/source_panel.h"
 #include "ui/panels/timing_panel.h"
 #include "ui/panels/view3d_panel.h"
@@ -26,12 +31,19 @@ constexpr const char* kSettingsType = "OpenSF";
 Workbench::Workbench(TrackingSession& session, std::filesystem::path shader_dir)
     : session_(session), shader_dir_(std::move(shader_dir)) {
   panels_.push_back(std::make_unique<SourcePanel>());
+  auto recorder = std::make_unique<RecorderPanel>();
+  recorder_ = recorder.get();
+  panels_.push_back(std::move(recorder));
   panels_.push_back(std::make_unique<ParametersPanel>());
   panels_.push_back(std::make_unique<DepthPanel>());
+  panels_.push_back(std::make_unique<SegmentationPanel>());
+  panels_.push_back(std::make_unique<GeodesicPanel>());
+  panels_.push_back(std::make_unique<FeaturesPanel>());
   auto view3d = std::make_unique<View3DPanel>();
   view3d_ = view3d.get();
   panels_.push_back(std::move(view3d));
   panels_.push_back(std::make_unique<TimingPanel>());
+  panels_.push_back(std::make_unique<GroundTruthPanel>());
   panels_.push_back(std::make_unique<HelpWindow>());
   panels_.push_back(std::make_unique<PlaybackBar>());
 }
@@ -100,7 +112,7 @@ void Workbench::drawFrame(double ui_frame_ms) {
   reset_layout_ = false;
   noteNewErrors(ctx.status);
   handleKeys(ctx);
-  drawMainMenu();
+  drawMainMenu(ctx);
   for (auto& p : panels_) p->draw(ctx);
   drawStatusBar(ctx);
 }
@@ -111,7 +123,7 @@ void Workbench::noteNewErrors(const SessionStatus& status) {
   status_line_.show(status.error, true);
 }
 
-void Workbench::drawMainMenu() {
+void Workbench::drawMainMenu(UiContext& ctx) {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("Open source...")) {
@@ -122,7 +134,7 @@ void Workbench::drawMainMenu() {
       panel("Parameters")->visible() = true;
       ImGui::SetWindowFocus("Parameters");
     }
-    if (ImGui::MenuItem("Record", "R")) status_line_.show("recording is not built yet");
+    if (ImGui::MenuItem(ctx.status.recording ? "Stop recording" : "Record", "R")) recorder_->toggle(ctx);
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit_requested_ = true;
     ImGui::EndMenu();
@@ -162,6 +174,10 @@ void Workbench::drawStatusBar(const UiContext& ctx) {
       ImGui::Text("%s  frame %lld%s  %s", s.playing ? "playing" : "paused", static_cast<long long>(s.frame_index),
                   s.frame_count > 0 ? (" / " + std::to_string(s.frame_count - 1)).c_str() : "",
                   s.playing ? (std::to_string(static_cast<int>(s.tracking_fps + 0.5)) + " fps").c_str() : "");
+    if (s.recording) {
+      ImGui::SameLine(0, 16);
+      ImGui::TextColored(ImVec4(1.0f, 0.35f, 0.3f, 1.0f), "REC %lld", static_cast<long long>(s.recording_written));
+    }
     ImGui::SameLine(0, 24);
     const std::string& text = status_line_.text().empty() ? s.message : status_line_.text();
     if (status_line_.isError())
@@ -194,7 +210,7 @@ void Workbench::handleKey(const KeyPress& press, UiContext& ctx) {
       view3d_->resetView();
       ctx.status_line.show("3D view reset");
       break;
-    case GLFW_KEY_R: ctx.status_line.show("recording is not built yet"); break;
+    case GLFW_KEY_R: recorder_->toggle(ctx); break;
     case GLFW_KEY_F1: panel("Help")->visible() = !panel("Help")->visible(); break;
     case GLFW_KEY_Q:
       if ((press.mods & GLFW_MOD_CONTROL) != 0) quit_requested_ = true;

@@ -19,6 +19,7 @@ struct ImGuiContext;
 namespace opensf::ui {
 
 class View3DPanel;
+class RecorderPanel;
 
 class Workbench {
  public:
@@ -46,7 +47,7 @@ class Workbench {
     int key;
     int mods;
   };
-  void drawMainMenu();
+  void drawMainMenu(UiContext& ctx);
   void drawStatusBar(const UiContext& ctx);
   void handleKeys(UiContext& ctx);
   void handleKey(const KeyPress& press, UiContext& ctx);
@@ -61,6 +62,7 @@ class Workbench {
   std::filesystem::path shader_dir_;
   std::vector<std::unique_ptr<Panel>> panels_;
   View3DPanel* view3d_ = nullptr;
+  RecorderPanel* recorder_ = nullptr;
   StatusLine status_line_;
   std::vector<KeyPress> keys_;
   std::uint64_t errors_seen_ = 0;

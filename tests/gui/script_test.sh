@@ -11,7 +11,7 @@ open $REAL
 step 3
 expect frame 3
 step -1
-expect frame 2        # stepping back replays from frame 0
+expect frame 2        # stepping back restores the kept state before frame 2
 set segmentation.threshold=0.2
 expect param segmentation.threshold 0.2
 open /no/such/source

@@ -8,7 +8,7 @@ need_real_frames
 "$WORKBENCH" "$REAL" --screenshot "$TMP/out.png" --frames 3 --size 1280x800 --list-windows \
   >"$TMP/stdout" 2>"$TMP/stderr" || fail "exit status $? ($(cat "$TMP/stderr"))"
 check_png "$TMP/out.png" 1280 800
-for title in Source Parameters Depth "3D View" Timing Help Playback; do
+for title in Source Recorder Parameters Depth Segmentation Geodesic Features "3D View" Timing "Ground truth" Help Playback; do
   grep -qx "window: $title" "$TMP/stdout" || fail "window '$title' was not drawn: $(tr '\n' '|' <"$TMP/stdout")"
 done
 finish

@@ -8,28 +8,35 @@ Texture2D::~Texture2D() {
   if (texture_ != 0) glDeleteTextures(1, &texture_);
 }
 
-void Texture2D::uploadDepth(const cv::Mat1w& depth_mm) {
-  if (texture_ == 0) {
-    glGenTextures(1, &texture_);
-    glBindTexture(GL_TEXTURE_2D, texture_);
-    // Nearest: interpolating between a person and "no reading" (0) would invent depths.
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  }
+void Texture2D::create() {
+  glGenTextures(1, &texture_);
   glBindTexture(GL_TEXTURE_2D, texture_);
-  const cv::Mat1w contiguous = depth_mm.isContinuous() ? depth_mm : depth_mm.clone();
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+  // Nearest: interpolating between a person and "no reading" (0) would invent
+  // depths, and the panels' images are read pixel by pixel.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+void Texture2D::upload(const cv::Mat& image, GLint internal_format, GLenum format, GLenum type, int alignment) {
+  if (texture_ == 0) create();
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  const cv::Mat contiguous = image.isContinuous() ? image : image.clone();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
   if (contiguous.cols != width_ || contiguous.rows != height_) {
     width_ = contiguous.cols;
     height_ = contiguous.rows;
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R16, width_, height_, 0, GL_RED, GL_UNSIGNED_SHORT, contiguous.data);
+    glTexImage2D(GL_TEXTURE_2D, 0, internal_format, width_, height_, 0, format, type, contiguous.data);
   } else {
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, GL_RED, GL_UNSIGNED_SHORT, contiguous.data);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width_, height_, format, type, contiguous.data);
   }
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
 }
+
+void Texture2D::uploadDepth(const cv::Mat1w& depth_mm) { upload(depth_mm, GL_R16, GL_RED, GL_UNSIGNED_SHORT, 2); }
+
+void Texture2D::uploadRgba(const cv::Mat4b& rgba) { upload(rgba, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, 4); }
 
 Framebuffer::~Framebuffer() { release(); }
 

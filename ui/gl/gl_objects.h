@@ -21,11 +21,15 @@ class Texture2D {
 
   // 16-bit depth (mm) into a GL_R16 texture: a shader reads mm / 65535.
   void uploadDepth(const cv::Mat1w& depth_mm);
+  // 8-bit RGBA, row 0 at the top as ImGui::Image shows it with uv (0,0)-(1,1).
+  void uploadRgba(const cv::Mat4b& rgba);
   GLuint id() const { return texture_; }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
+  void create();
+  void upload(const cv::Mat& image, GLint internal_format, GLenum format, GLenum type, int alignment);
   GLuint texture_ = 0;
   int width_ = 0;
   int height_ = 0;

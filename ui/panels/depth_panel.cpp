@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "ui/panels/skeleton_overlay.h"
+
 namespace opensf::ui {
 
 DepthPanel::DepthPanel() : Panel("Depth", true) {}
@@ -43,7 +45,16 @@ void DepthPanel::drawContents(UiContext& ctx) {
   const ImVec2 image_min = ImGui::GetCursorScreenPos();
   // The framebuffer's row 0 is the bottom: flip v.
   ImGui::Image(toImTexture(colored_.colorTexture()), size, ImVec2(0, 1), ImVec2(1, 0));
-  if (ImGui::IsItemHovered())
+  const bool hovered = ImGui::IsItemHovered();
+  const cv::Size frame_size = ctx.result->depth.size();
+  ImDrawList* list = ImGui::GetWindowDrawList();
+  list->PushClipRect(image_min, ImVec2(image_min.x + size.x, image_min.y + size.y), true);
+  drawSkeleton2D(list, ctx.result->skeleton, [&](cv::Point2f p) {
+    return ImVec2(image_min.x + (p.x + 0.5f) / static_cast<float>(frame_size.width) * size.x,
+                  image_min.y + (p.y + 0.5f) / static_cast<float>(frame_size.height) * size.y);
+  });
+  list->PopClipRect();
+  if (hovered)
     drawHoverInfo(*ctx.result, image_min, size);
   else
     ImGui::TextDisabled("frame %lld, %d valid pixels; hover for depth and 3D point",

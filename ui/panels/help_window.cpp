@@ -9,7 +9,7 @@ constexpr const char* kKeys[][2] = {
     {"Shift+Left / Right", "10 frames back / forward"},
     {"Home / End", "first / last frame"},
     {"F", "fit / reset the 3D view"},
-    {"R", "record (not built yet)"},
+    {"R", "start / stop recording (Recorder window)"},
     {"F1", "show / hide this help"},
     {"Ctrl+Q", "quit"},
 };

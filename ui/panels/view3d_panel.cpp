@@ -5,6 +5,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "ui/panels/skeleton_overlay.h"
+
 namespace opensf::ui {
 namespace {
 
@@ -109,8 +111,36 @@ void View3DPanel::updateCloud(const std::shared_ptr<const FrameResult>& result) 
     updateFrustum(result->intrinsics);
     if (!shown_) reset_requested_ = true;  // first frame: aim at it
   }
+  updateSkeleton(result->skeleton);
   shown_ = result;
   dirty_ = true;
+}
+
+void View3DPanel::updateSkeleton(const SkeletonResult& skeleton) {
+  std::vector<ColoredVertex> lines;
+  if (skeleton.fitted) {
+    const auto at = [](const SkeletonJoint& j) { return glm::vec3(j.position.x(), j.position.y(), j.position.z()); };
+    const auto color = [](JointState s) {
+      const cv::Vec3b c = jointStateColor(s);
+      return glm::vec3(c[0], c[1], c[2]) / 255.0f;
+    };
+    for (const SkeletonJoint& j : skeleton.joints) {
+      if (j.parent >= 0 && j.parent < static_cast<int>(skeleton.joints.size())) {
+        const SkeletonJoint& parent = skeleton.joints[static_cast<std::size_t>(j.parent)];
+        const JointState state = static_cast<int>(j.state) < static_cast<int>(parent.state) ? j.state : parent.state;
+        lines.push_back({at(parent), color(state)});
+        lines.push_back({at(j), color(state)});
+      }
+      constexpr float r = 0.03f;  // a 6 cm cross per joint
+      for (int axis = 0; axis < 3; ++axis) {
+        glm::vec3 d(0.0f);
+        d[axis] = r;
+        lines.push_back({at(j) - d, color(j.state)});
+        lines.push_back({at(j) + d, color(j.state)});
+      }
+    }
+  }
+  skeleton_.upload(lines);
 }
 
 void View3DPanel::updateFrustum(const CameraIntrinsics& camera) {
@@ -189,6 +219,13 @@ void View3DPanel::render(int width, int height) {
   points_program_.set("far_m", far_m_);
   points_program_.set("point_size", point_size_);
   cloud_.draw(GL_POINTS);
+  if (skeleton_.count() > 0) {
+    // On top of the cloud: the skeleton sits inside the body's surface.
+    glDisable(GL_DEPTH_TEST);
+    lines_program_.use();
+    lines_program_.set("mvp", mvp);
+    skeleton_.draw(GL_LINES);
+  }
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_PROGRAM_POINT_SIZE);
   const ImGuiIO& io = ImGui::GetIO();

@@ -3,6 +3,8 @@
 // reference floor grid, rendered into an offscreen framebuffer and shown
 // inside the window. Left drag orbits, right/middle drag pans, the wheel
 // zooms; "Reset view" (key F) looks at the cloud from beside the camera.
+// The fitted skeleton (when there is one) is drawn in the cloud: bones, and
+// joints as crosses coloured by state.
 #include <memory>
 #include <vector>
 
@@ -37,6 +39,7 @@ class View3DPanel final : public Panel {
   void loadShaders(UiContext& ctx);
   void updateCloud(const std::shared_ptr<const FrameResult>& result);
   void updateFrustum(const CameraIntrinsics& camera);
+  void updateSkeleton(const SkeletonResult& skeleton);
   void handleMouse(ImVec2 size);
   void render(int width, int height);
   void fitView();
@@ -48,6 +51,7 @@ class View3DPanel final : public Panel {
   VertexBuffer cloud_;
   VertexBuffer grid_;
   VertexBuffer frustum_;
+  VertexBuffer skeleton_;  // bones and joint crosses, empty until the skeleton is fitted
   std::shared_ptr<const FrameResult> shown_;
   glm::vec3 cloud_centre_{0.0f, 0.0f, 2.5f};
   float cloud_radius_ = 1.0f;
