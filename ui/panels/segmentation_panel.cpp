@@ -70,7 +70,6 @@ void SegmentationPanel::rebuild(const FrameResult& r) {
   float near_m = 0, far_m = 0;
   depthRange(r.depth, near_m, far_m);
   const UserSegment& s = r.segment;
-  thresholded_ = thresholdAgainst(r.depth, r.background, threshold_m_);
   cv::Mat4b image;
   switch (layer_) {
     case Layer::Overview:
@@ -86,7 +85,7 @@ void SegmentationPanel::rebuild(const FrameResult& r) {
       break;
     case Layer::Threshold:
       image = cv::Mat4b(r.depth.size(), cv::Vec4b(20, 20, 24, 255));
-      tint(image, thresholded_, kRemoved, 1.0f);
+      tint(image, thresholdAgainst(r.depth, r.background, threshold_m_), kRemoved, 1.0f);
       tint(image, s.foreground, {235, 235, 235}, 1.0f);
       break;
     case Layer::UserMap:

@@ -28,8 +28,7 @@ class SegmentationPanel final : public Panel {
   Layer layer_ = Layer::Overview;
   bool show_contours_ = true;
   bool dirty_ = true;
-  double threshold_m_ = 0;  // the value the threshold layer was computed with
-  cv::Mat1b thresholded_;   // depth vs background before erosion and median
+  double threshold_m_ = 0;  // the value the threshold layer and the hover text use
 };
 
 }  // namespace opensf::ui
