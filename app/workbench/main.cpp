@@ -93,7 +93,8 @@ class StateFile {
     if (file_.empty()) return;
     nlohmann::json state = {{"source", status.source_name}, {"frame", status.frame_index},
                             {"playing", status.playing},    {"frames_processed", status.frames_processed},
-                            {"error", status.error}};
+                            {"error", status.error},        {"recording", status.recording},
+                            {"recording_folder", status.recording_folder}};
     const std::string text = state.dump() + "\n";
     if (text == last_) return;
     writeFileAtomically(file_, text);

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Real key presses (xdotool through the X server) reach the session: Right,
-# Left, Shift+Right, Home, Space, Ctrl+Q. The app reports its frame index in
+# Left, Shift+Right, Home, R (record), Space, Ctrl+Q. The app reports its frame index in
 # --state-file, which this polls.
 source "$(dirname "$0")/gui_common.sh"
 need_display
 need_real_frames
 command -v xdotool >/dev/null || skip "xdotool is not installed"
 
-"$WORKBENCH" "$REAL" --paused --state-file "$TMP/state.json" --size 1024x700 >"$TMP/out" 2>"$TMP/err" &
+# From $TMP: the recorder's default folder is recordings/ in the current directory.
+(cd "$TMP" && exec "$WORKBENCH" "$REAL" --paused --state-file "$TMP/state.json" --size 1024x700) >"$TMP/out" 2>"$TMP/err" &
 app=$!
 
 # wait_for PATTERN: the state file matches within 20 s.
@@ -28,6 +29,11 @@ if wait_for '"frame":0'; then
   xdotool key Left && wait_for '"frame":1'
   xdotool key shift+Right && wait_for '"frame":5'
   xdotool key Home && wait_for '"frame":0'
+  xdotool key r && wait_for '"recording":true'
+  xdotool key Right && wait_for '"frame":1'
+  xdotool key Right && wait_for '"frame":2'
+  xdotool key r && wait_for '"recording":false'
+  xdotool key Home && wait_for '"frame":0'
   xdotool key space && wait_for '"frame":5,"frames_processed"'   # plays to the end
   wait_for '"playing":false'
   xdotool key ctrl+q
@@ -38,4 +44,7 @@ if kill -0 "$app" 2>/dev/null; then
   kill "$app"
 fi
 wait "$app" || fail "exit status $? ($(cat "$TMP/err"))"
+recorded=$(ls -d "$TMP"/recordings/*/ 2>/dev/null | head -1)
+[ -n "$recorded" ] || fail "R made no recording under $TMP/recordings"
+[ -n "$recorded" ] && { [ "$(wc -l <"$recorded/frames.jsonl")" -eq 2 ] || fail "expected frames 1 and 2 recorded: $(cat "$recorded/frames.jsonl")"; }
 finish
