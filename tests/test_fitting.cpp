@@ -355,7 +355,7 @@ TEST(SkeletonFitting, SameInputSameJointsAndStepBackRestoresThem) {
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
 // issue's targets, which are not met yet.
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
-  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 11.0}, {"t_pose", 11.0}, {"wave_right", 11.0}}) {
+  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 8.0}, {"t_pose", 7.5}, {"wave_right", 8.5}}) {
     SCOPED_TRACE(clip);
     auto source = openSource(std::string("synthetic:") + clip, ParamSet{});
     Pipeline pipeline(ParamSet{}, source->info().intrinsics);

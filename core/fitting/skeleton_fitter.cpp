@@ -1,6 +1,7 @@
 #include "core/fitting/skeleton_fitter.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/util/error.h"
@@ -25,6 +26,27 @@ Eigen::Vector3d behindSurface(const Eigen::Vector3f& surface, double depth) {
   const Eigen::Vector3d p = toDouble(surface);
   const double n = p.norm();
   return n > 0 ? p + p / n * depth : p;
+}
+
+// The user's surface point seen through the pixel of `joint`: the median
+// depth of the user's pixels in a 5x5 window there; false off the body.
+bool surfaceUnder(const FitInput& in, const Eigen::Vector3d& joint, Eigen::Vector3f& surface) {
+  if (joint.z() <= 0 || in.depth.empty() || in.segment.user_mask.empty()) return false;
+  const Eigen::Vector2f px = in.camera.project(joint.cast<float>());
+  const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
+  std::array<std::uint16_t, 25> window;
+  int n = 0;
+  for (int y = v - 2; y <= v + 2; ++y) {
+    if (y < 0 || y >= in.depth.rows) continue;
+    for (int x = u - 2; x <= u + 2; ++x) {
+      if (x < 0 || x >= in.depth.cols || !in.segment.user_mask(y, x) || !in.depth(y, x)) continue;
+      window[n++] = in.depth(y, x);
+    }
+  }
+  if (n < 5) return false;
+  std::nth_element(window.begin(), window.begin() + n / 2, window.begin() + n);
+  surface = in.camera.backProject(px.x(), px.y(), window[n / 2] * 0.001f);
+  return true;
 }
 
 float confidenceFromDistance(double d) { return static_cast<float>(std::clamp(1.0 - d / 0.2, 0.5, 1.0)); }
@@ -97,6 +119,14 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
         }
         [[fallthrough]];  // no path: the body cloud keeps it inside the body
       case JointEnergy::BodyCloud:
+        // The body surface under the joint's projection (behind it the
+        // joint): nearest neighbours would pull a torso joint sideways to
+        // an arm hanging close by.
+        if (def.energy == JointEnergy::BodyCloud && surfaceUnder(in, posed.position[j], found)) {
+          t = {true, false, behindSurface(found, def.radius * size), kCloudWeight};
+          evidence_[j] = Evidence::Measured;
+          break;
+        }
         if (nearest_.meanNearestInCloud(posed.position[j].cast<float>(), found)) {
           t = {true, false, behindSurface(found, def.radius * size), kCloudWeight};
           evidence_[j] = def.energy == JointEnergy::BodyCloud ? Evidence::Measured : Evidence::Extrapolated;
