@@ -133,7 +133,7 @@ void runBench(const BenchOptions& options) {
       {"geodesic", "geodesic distance map (Dijkstra)", {}, {}},
       {"features", "iso-patches and extrema", {}, {}},
       {"tracking", "assignment, Kalman", {}, {}},
-      {"fitting", "skeleton fitting (0 until the fitter is built)", {}, {}},
+      {"fitting", "skeleton fitting", {}, {}},
       {"pipeline", "Pipeline::process: segmentation through fitting", {}, {}},
       {"total", "input + pipeline", {}, {}},
   };

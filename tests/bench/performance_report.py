@@ -171,7 +171,7 @@ def write_page(args):
           f"{cell('tracking')} | {cell('fitting')} | {fmt(seg_to_track)} | {cell('pipeline')} | "
           f"{fmt(j['fps']['pipeline'], 0)} | {allocs_text} | {fmt(j['peak_resident_mib'], 0)} |")
     w("")
-    w("*seg..track median* is the sum of the four stage medians. Fitting is 0 until the skeleton fitter is built."
+    w("*seg..track median* is the sum of the four stage medians. Fitting is the skeleton fitter (docs/fitting.md)."
       " The skeltrack frames are background-removed, so `--empty-background` learns an empty frame first"
       " (every reading is foreground); ITOP has no background frame and runs `background.method=none`.")
     for n in notes:
