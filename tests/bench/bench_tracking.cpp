@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/io/depth_png.h"
+#include "core/fitting/skeleton_fitter.h"
 #include "core/pipeline/pipeline.h"
 #include "core/synthetic/synthetic_source.h"
 
@@ -180,5 +181,37 @@ void BM_PipelineSyntheticDemo(benchmark::State& state) {
                                                 benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_PipelineSyntheticDemo)->Unit(benchmark::kMillisecond);
+
+// The skeleton fitter alone on one fixed synthetic frame (demo, frame 200,
+// a person classified): every iteration restores the fitter's state from
+// before the frame, so each fits the same frame from the same last pose.
+void BM_Fitting(benchmark::State& state) {
+  auto source = openSyntheticSource("synthetic:demo", {});
+  Pipeline pipeline(defaults(), kCamera);
+  SkeletonFitter fitter({defaults().fitting, defaults().classifiers});
+  Frame frame;
+  FrameResult r;
+  SkeletonResult skeleton;
+  source->render(0, frame);
+  pipeline.process(frame, r);
+  for (std::int64_t i = 150; i < 200; ++i) {
+    source->render(i, frame);
+    pipeline.process(frame, r);
+    fitter.process({frame.depth, r.segment, r.geodesic, r.features, r.tracks, kCamera}, skeleton);
+  }
+  const FitterState before_frame = fitter.saveState();
+  source->render(200, frame);
+  pipeline.process(frame, r);
+  const FitInput in{frame.depth, r.segment, r.geodesic, r.features, r.tracks, kCamera};
+  const long long before = g_allocations.load();
+  for (auto _ : state) {
+    fitter.restoreState(before_frame);
+    fitter.process(in, skeleton);
+  }
+  state.counters["allocs"] = benchmark::Counter(static_cast<double>(g_allocations.load() - before),
+                                                benchmark::Counter::kAvgIterations);
+  if (!skeleton.fitted) state.SkipWithError("no skeleton fitted on the benchmark frame");
+}
+BENCHMARK(BM_Fitting)->Unit(benchmark::kMillisecond);
 
 }  // namespace
