@@ -352,6 +352,61 @@ TEST(SkeletonFitting, SameInputSameJointsAndStepBackRestoresThem) {
   EXPECT_EQ(first, second);
 }
 
+const JointTruth* truthOf(const FrameResult& r, const char* name) {
+  for (const auto& t : r.truth->joints)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+TEST(SkeletonFitting, APersonWhoLeavesAndComesBackIsPickedUpAgain) {
+  // Stands with arms out, walks out of view to the left, comes back.
+  MotionClip clip = parseMotionClip(
+      R"({"name": "test_leave", "fps": 30, "keys": [
+        {"dt": 0.0, "pose": {"x": 0.0, "z": 2.6, "right_shoulder_abduct": 60, "left_shoulder_abduct": 60}},
+        {"dt": 1.0, "pose": {}},
+        {"dt": 0.5, "pose": {"yaw": 90}},
+        {"dt": 3.0, "pose": {"x": -3.5}, "gait": "walk"},
+        {"dt": 0.5, "pose": {"yaw": -90}},
+        {"dt": 3.0, "pose": {"x": 0.0}, "gait": "walk"},
+        {"dt": 0.7, "pose": {"yaw": 0}},
+        {"dt": 1.5, "pose": {}}]})",
+      "test");
+  SyntheticSource source(std::move(clip), SyntheticParams{}, "synthetic:test_leave");
+  Pipeline pipeline(ParamSet{}, source.info().intrinsics);
+  Frame frame;
+  FrameResult r;
+  bool lost = false;
+  while (source.read(frame)) {
+    pipeline.process(frame, r);
+    lost |= !r.skeleton.fitted && frame.index > 40;
+  }
+  EXPECT_TRUE(lost) << "the person never left the view";
+  ASSERT_TRUE(r.skeleton.fitted);
+  EXPECT_EQ(r.skeleton.find("head")->state, JointState::Tracked);
+  EXPECT_LT((r.skeleton.find("head")->position - truthOf(r, "head")->position).norm(), 0.10f);
+  // Known bug, not asserted: after this re-entry the hands come out wrong
+  // (one inferred 0.6 m off, one tracked 1.4 m off). See docs/fitting.md.
+}
+
+TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
+  ParamSet params;
+  params.synthetic.second_person = true;
+  auto source = openSource("synthetic:demo", params);
+  Pipeline pipeline(params, source->info().intrinsics);
+  Frame frame;
+  FrameResult r;
+  int scored = 0, far = 0;
+  for (int i = 0; i < 700 && source->read(frame); ++i) {
+    pipeline.process(frame, r);
+    const JointTruth* torso = truthOf(r, "torso");
+    if (!r.skeleton.fitted || !torso || !torso->visible || i < 100) continue;
+    ++scored;
+    far += (r.skeleton.find("torso")->position - torso->position).norm() > 0.35f;
+  }
+  EXPECT_GT(scored, 400);
+  EXPECT_LE(far, scored / 100);
+}
+
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
 // issue's targets, which are not met yet.
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
