@@ -211,6 +211,23 @@ TEST(SkeletonFitting, EveryModelFitsAndReportsAllItsJoints) {
   }
 }
 
+TEST(SkeletonFitting, AStateFromAnotherModelStartsAFreshFit) {
+  const auto source = stillPerson(R"({"x": 0.0, "z": 2.6})");
+  Pipeline pipeline(ParamSet{}, source->info().intrinsics);
+  Frame frame;
+  FrameResult r;
+  for (int i = 0; i <= 12 && source->read(frame); ++i) pipeline.process(frame, r);
+  const PipelineState upper = pipeline.saveState();
+  ParamSet full;
+  full.fitting.skeleton = "full";
+  pipeline.setParams(full);
+  pipeline.restoreState(upper);  // as the workbench does when re-processing a frame
+  pipeline.process(frame, r);
+  ASSERT_TRUE(r.skeleton.fitted);
+  EXPECT_EQ(r.skeleton.model, "full");
+  EXPECT_EQ(r.skeleton.joints.size(), 16u);
+}
+
 TEST(SkeletonFitting, UnknownModelOrMinimiserIsNamed) {
   ParamSet params;
   params.fitting.minimizer = "newton";

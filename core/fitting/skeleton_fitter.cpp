@@ -166,6 +166,9 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     return;
   }
   if (state_.engaged && in.segment.user_id != state_.user_id) state_ = {};
+  // A state restored from another model (the skeleton changed while paused)
+  // has a pose of another length: start again.
+  if (state_.engaged && state_.pose.size() != kinematics_->size()) state_ = {};
 
   const SkeletonKinematics& kin = *kinematics_;
   bool first = false;
