@@ -10,6 +10,11 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 export XDG_CONFIG_HOME="$TMP/config"
 export LIBGL_ALWAYS_SOFTWARE=1
+# The workbench exits with Mesa's and OpenNI2's threads still alive, and
+# LeakSanitizer's stop-the-world tracer then crashes now and then ("Tracer
+# caught signal 11", exit 1 after a clean run). Leaks stay checked by the unit
+# and CLI tests; the GUI tests keep ASan and UBSan.
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}detect_leaks=0"
 failures=0
 
 skip() { echo "SKIP: $*"; exit 77; }
