@@ -62,6 +62,20 @@ void SkeletonFitter::setParams(const Params& params) {
     kinematics_ = std::make_unique<SkeletonKinematics>(model);
     problem_ = std::make_unique<PoseProblem>(*kinematics_);
     state_ = {};  // a pose of another model means nothing
+    // The model's output joints (hidden pivots left out, bones renumbered)
+    // and its effector roles, once per model rather than per frame.
+    roles_ = model.roles();
+    unfitted_joints_.clear();
+    std::vector<int> output_index(model.joints.size(), -1);
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      if (model.joints[j].hidden) continue;
+      output_index[j] = static_cast<int>(unfitted_joints_.size());
+      SkeletonJoint sj;
+      sj.name = model.joints[j].name;
+      const int p = model.joints[j].display_parent;
+      sj.parent = p >= 0 ? output_index[p] : -1;  // parents come before children
+      unfitted_joints_.push_back(sj);
+    }
   }
   params_ = params;
   classifier_.setParams({params.classifiers, params.fitting.classify_by_motion, params.fitting.limb_min_geodesic});
@@ -145,20 +159,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   out.labels.clear();
   out.energy = 0;
   out.iterations = 0;
-  out.joints.clear();
-  std::vector<int> output_index(joints.size(), -1);
-  for (std::size_t j = 0; j < joints.size(); ++j) {
-    if (joints[j].hidden) continue;
-    output_index[j] = static_cast<int>(out.joints.size());
-    SkeletonJoint sj;
-    sj.name = joints[j].name;
-    out.joints.push_back(sj);
-  }
-  for (std::size_t j = 0; j < joints.size(); ++j) {
-    if (output_index[j] < 0) continue;
-    const int p = joints[j].display_parent;
-    out.joints[output_index[j]].parent = p >= 0 ? output_index[p] : -1;
-  }
+  out.joints = unfitted_joints_;  // names and bones; assigning reuses the storage
 
   // No user, or another one: forget the skeleton.
   if (!in.features.has_torso || in.segment.user_id == 0) {
@@ -179,7 +180,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     first = true;
   }
   const double size = state_.pose[kin.sizeIndex()];
-  classifier_.classify(model_->roles(), in.features, in.tracks, size, state_.labels);
+  classifier_.classify(roles_, in.features, in.tracks, size, state_.labels);
 
   nearest_.buildCloud(in.depth, in.segment.user_mask, in.camera);
   for (const auto& j : joints) {

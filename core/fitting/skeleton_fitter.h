@@ -78,6 +78,8 @@ class SkeletonFitter {
   const SkeletonModel* model_ = nullptr;
   std::unique_ptr<SkeletonKinematics> kinematics_;
   std::unique_ptr<PoseProblem> problem_;
+  std::vector<FeatureRole> roles_;             // the model's end effectors
+  std::vector<SkeletonJoint> unfitted_joints_;  // the model's output joints, not yet placed
   TrackClassifier classifier_;
   NearestBodyPoints nearest_;
   std::vector<Evidence> evidence_;  // per joint, this round
