@@ -156,6 +156,35 @@ TEST(PoseMinimisers, LevenbergMarquardtAgreesWithCcdOnAnEasyPose) {
   EXPECT_LT(worstJointError(kin, lm, ccd), 0.04);
 }
 
+// The heading term alone turns the root's yaw to the heading, in both
+// minimisers (LM here with fewer residuals than unknowns), and costs nothing
+// when it is off.
+TEST(PoseMinimisers, HeadingDrawsTheYaw) {
+  SkeletonKinematics kin(skeletonModel("upper"));
+  const PoseVector start = kin.restPose({0.0, 0.0, 2.5}, 1.0);
+  PoseProblem problem(kin);
+  problem.targets.resize(kin.model().joints.size());
+  problem.previous = start;
+  problem.heading_dof = 3;  // the root's yaw
+  ASSERT_EQ(kin.dof(3).kind, DofKind::RotateY);
+  problem.heading_weight = 0;
+  EXPECT_DOUBLE_EQ(problem.energy(start), 0);
+  for (const double heading : {-70.0, 40.0}) {
+    problem.heading = heading;
+    problem.heading_weight = 0.05;
+    PoseVector ccd = start, lm = start;
+    for (int sweep = 0; sweep < 30; ++sweep) minimiseCcd(problem, ccd);
+    minimiseLm(problem, lm, 2000);
+    // Where the heading and the pull toward the previous yaw (0) balance.
+    const double balance = heading * problem.heading_weight / (problem.heading_weight + problem.angle_pull);
+    EXPECT_NEAR(ccd[3], balance, 1.0);
+    EXPECT_NEAR(lm[3], balance, 1.0);
+    Eigen::VectorXd residuals;
+    problem.residuals(ccd, residuals);
+    EXPECT_NEAR(residuals.squaredNorm(), problem.energy(ccd), 1e-12);
+  }
+}
+
 // A synthetic person who stands still from frame 1 (no walk in).
 std::unique_ptr<SyntheticSource> stillPerson(const std::string& pose_json) {
   MotionClip clip = parseMotionClip(R"({"name": "test_still", "fps": 30, "keys": [{"dt": 0.0, "pose": )" + pose_json +
@@ -424,10 +453,54 @@ TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
   EXPECT_LE(far, scored / 100);
 }
 
+// Walking in side-on (synthetic:t_pose's entry, right side to the camera,
+// walking toward the image's right): the torso turns side-on (the right
+// shoulder nearer the camera than the left), and the near hand, told left
+// from right across the turned body rather than by the image's torso-head
+// line, is the right one. With that 2D line the right hand was 37 cm off
+// (median) over these frames. With or without the walking heading.
+TEST(SkeletonFitting, WalkingSideOnTheNearHandIsTheRightOne) {
+  for (const bool heading : {true, false}) {
+    SCOPED_TRACE(heading ? "heading from walk" : "no heading");
+    ParamSet params;
+    params.fitting.heading_from_walk = heading;
+    auto source = openSource("synthetic:t_pose", params);
+    Pipeline pipeline(params, source->info().intrinsics);
+    JointScorer scorer;
+    Frame frame;
+    FrameResult r;
+    double depth_gap = 0;  // left shoulder's z minus the right's, summed
+    int fitted = 0;
+    while (source->read(frame) && frame.index <= 85) {
+      pipeline.process(frame, r);
+      if (r.index < 62 || !r.skeleton.fitted) continue;
+      scorer.add(r.index, r.skeleton, *r.truth);
+      const auto z = [&](std::string_view name) {
+        for (const auto& j : r.skeleton.joints)
+          if (j.name == name) return j.position.z();
+        return 0.0f;
+      };
+      depth_gap += z("left_shoulder") - z("right_shoulder");
+      ++fitted;
+    }
+    ASSERT_GE(fitted, 20);
+    const EvalSummary e = scorer.summary();
+    const auto joint = [&](std::string_view name) {
+      for (const auto& j : e.joints)
+        if (j.name == name) return j;
+      ADD_FAILURE() << name << " not scored";
+      return JointScore{};
+    };
+    const JointScore hand = joint("right_hand");
+    EXPECT_LT(hand.medianError(), 0.08);
+    EXPECT_GT(depth_gap / fitted, 0.15);
+  }
+}
+
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
 // issue's targets, which are not met yet.
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
-  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 8.0}, {"t_pose", 7.5}, {"wave_right", 8.5}}) {
+  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 6.5}, {"t_pose", 6.0}, {"wave_right", 7.0}}) {
     SCOPED_TRACE(clip);
     auto source = openSource(std::string("synthetic:") + clip, ParamSet{});
     Pipeline pipeline(ParamSet{}, source->info().intrinsics);

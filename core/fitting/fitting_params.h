@@ -20,6 +20,7 @@ struct FittingParams {
   bool classify_by_motion = false;
   double limb_min_geodesic = 0.35;
   double joint_smoothing = 0.0;
+  bool heading_from_walk = true;
 
   void visit(const ParamVisitor& v) {
     v({.key = "fitting.skeleton", .label = "Skeleton model",
@@ -85,6 +86,13 @@ struct FittingParams {
               "(0 reports the raw fit).",
        .min = 0.0, .max = 0.95, .step = 0.05},
       &joint_smoothing);
+    v({.key = "fitting.heading_from_walk", .label = "Heading from walking",
+       .doc = "A person walking (torso faster than 0.36 m/s across the floor) is taken to face where "
+              "they go: the torso's yaw is drawn toward the direction of travel, and hands are told "
+              "left from right across the turned body. Depth alone cannot tell a side-on person's "
+              "facing; off, the yaw follows the data only (a person side-stepping while facing the "
+              "camera)."},
+      &heading_from_walk);
   }
 };
 

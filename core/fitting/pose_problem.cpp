@@ -23,7 +23,7 @@ int PoseProblem::residualCount() const {
   int n = 0;
   for (const auto& t : targets) n += t.active ? 3 : 0;
   for (int i = 0; i < kin_->sizeIndex(); ++i) n += isTranslation(kin_->dof(i).kind) ? 0 : 1;
-  return n + (optimise_size ? 1 : 0);
+  return n + (optimise_size ? 1 : 0) + (headingActive() ? 1 : 0);
 }
 
 void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const {
@@ -45,6 +45,7 @@ void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const 
     out[r++] = angle * (pose[i] - previous[i]) * unit;
   }
   if (optimise_size) out[r++] = std::sqrt(size_pull) * (pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()]);
+  if (headingActive()) out[r++] = std::sqrt(heading_weight) * (pose[heading_dof] - heading) * kRadiansPerDegree;
 }
 
 // The squared norm of residuals(), without building the vector: CCD calls
@@ -67,6 +68,10 @@ double PoseProblem::energy(const PoseVector& pose) const {
   if (optimise_size) {
     const double d = pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()];
     e += size_pull * d * d;
+  }
+  if (headingActive()) {
+    const double d = (pose[heading_dof] - heading) * kRadiansPerDegree;
+    e += heading_weight * d * d;
   }
   return e;
 }
@@ -172,13 +177,18 @@ struct LmFunctor {
   bool fixed_size;
   double size;
   mutable PoseVector pose;
+  mutable Eigen::VectorXd residuals;
 
   int inputs() const { return problem->kinematics().size(); }
-  int values() const { return problem->residualCount(); }
+  // Eigen's LM refuses fewer residuals than unknowns (a frame with few
+  // targets): zeros pad them, changing nothing else.
+  int values() const { return std::max(problem->residualCount(), inputs()); }
   int operator()(const Eigen::VectorXd& u, Eigen::VectorXd& r) const {
     map->toPose(u, pose);
     if (fixed_size) pose[problem->kinematics().sizeIndex()] = size;
-    problem->residuals(pose, r);
+    problem->residuals(pose, residuals);
+    r.setZero(values());
+    r.head(residuals.size()) = residuals;
     return 0;
   }
 };
@@ -189,7 +199,7 @@ MinimiserReport minimiseLm(const PoseProblem& problem, PoseVector& pose, int max
   const SkeletonKinematics& kin = problem.kinematics();
   kin.clamp(pose);
   const BoundedMap map(kin);
-  LmFunctor f{&problem, &map, !problem.optimise_size, pose[kin.sizeIndex()], {}};
+  LmFunctor f{&problem, &map, !problem.optimise_size, pose[kin.sizeIndex()], {}, {}};
   Eigen::NumericalDiff<LmFunctor> diff(f);
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<LmFunctor>> lm(diff);
   lm.parameters.maxfev = max_evaluations;

@@ -31,10 +31,16 @@ class PoseProblem {
   double angle_pull = 0.005;          // per squared radian
   double size_pull = 0.5;             // per squared size unit
   bool optimise_size = true;
+  // The root's yaw (its dof `heading_dof`, degrees) drawn toward
+  // `heading`; off when the weight is 0 (per squared radian).
+  int heading_dof = -1;
+  double heading = 0;
+  double heading_weight = 0;
 
   int residualCount() const;
   void residuals(const PoseVector& pose, Eigen::VectorXd& out) const;
   double energy(const PoseVector& pose) const;
+  bool headingActive() const { return heading_dof >= 0 && heading_weight > 0; }
 
  private:
   const SkeletonKinematics* kin_;

@@ -17,6 +17,12 @@ constexpr double kPathWeight = 0.5;
 constexpr double kCloudWeight = 0.3;
 // A joint's residual below this counts as supported by the data (metres).
 constexpr double kSupportedDistance = 0.1;
+// The pull of the root's yaw toward the walking direction, per squared
+// radian: 30 degrees off cost what a feature 12 cm off does.
+constexpr double kHeadingWeight = 0.05;
+// Smoothing of the walking velocity (weight of the new frame).
+constexpr float kWalkSmoothing = 0.3f;
+constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 Eigen::Vector3d toDouble(const Eigen::Vector3f& v) { return v.cast<double>(); }
 
@@ -65,6 +71,9 @@ void SkeletonFitter::setParams(const Params& params) {
     // The model's output joints (hidden pivots left out, bones renumbered)
     // and its effector roles, once per model rather than per frame.
     roles_ = model.roles();
+    yaw_dof_ = -1;
+    for (int i = 0; i < kinematics_->sizeIndex() && yaw_dof_ < 0; ++i)
+      if (kinematics_->dofJoint(i) == 0 && kinematics_->dof(i).kind == DofKind::RotateY) yaw_dof_ = i;
     unfitted_joints_.clear();
     std::vector<int> output_index(model.joints.size(), -1);
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
@@ -82,6 +91,22 @@ void SkeletonFitter::setParams(const Params& params) {
   const FittingParams& f = params.fitting;
   nearest_.setParams({f.nn_depth_step, f.nn_depth_max_leaf_size, f.nn_geo_step, f.nn_geo_max_leaf_size,
                       f.nn_geo_cutoff_factor});
+}
+
+void SkeletonFitter::updateWalk(const FeatureSet& features) {
+  if (state_.has_torso) {
+    const Eigen::Vector3f step = features.torso - state_.torso;
+    state_.walk = (1 - kWalkSmoothing) * state_.walk + kWalkSmoothing * Eigen::Vector2f(step.x(), step.z());
+  }
+  state_.torso = features.torso;
+  state_.has_torso = true;
+}
+
+// The direction the torso faces (camera frame, unit): -z turned by the root's yaw.
+Eigen::Vector3d SkeletonFitter::facing(const PoseVector& pose) const {
+  if (yaw_dof_ < 0) return {0, 0, -1};
+  const double yaw = pose[yaw_dof_] / kDegreesPerRadian;
+  return {-std::sin(yaw), 0, -std::cos(yaw)};
 }
 
 const Track* SkeletonFitter::labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const {
@@ -179,8 +204,23 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     state_.pose = kin.restPose(behindSurface(in.features.torso, 0.1), 1.0);
     first = true;
   }
+  updateWalk(in.features);
+  PoseProblem& problem = *problem_;
+  problem.heading_dof = yaw_dof_;
+  problem.heading_weight = 0;
+  if (params_.fitting.heading_from_walk && yaw_dof_ >= 0 && state_.walk.norm() > kWalkingSpeed) {
+    // Facing (-sin yaw, -cos yaw) along the walk, within the yaw's limits.
+    // Walking away, the back to the camera, lies beyond the yaw's limits
+    // (a model free to turn round flips front for back on still people):
+    // the pull goes to the nearest limit, side-on, where at least the hands'
+    // left and right are not told the wrong way round (measured: better
+    // than no pull on the turn, walk and demo clips).
+    const Dof& yaw = kin.dof(yaw_dof_);
+    problem.heading = std::clamp(std::atan2(-state_.walk.x(), -state_.walk.y()) * kDegreesPerRadian, yaw.min, yaw.max);
+    problem.heading_weight = kHeadingWeight;
+  }
   const double size = state_.pose[kin.sizeIndex()];
-  classifier_.classify(roles_, in.features, in.tracks, size, state_.labels);
+  classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels);
 
   nearest_.buildCloud(in.depth, in.segment.user_mask, in.camera);
   for (const auto& j : joints) {
@@ -189,7 +229,6 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     nearest_.buildPath(pathSlot(j.role), in.features, track ? track->feature : -1, in.geodesic);
   }
 
-  PoseProblem& problem = *problem_;
   problem.previous = state_.pose;
   problem.optimise_size = params_.fitting.ccd_minimize_size && model_->optimise_size;
   PoseVector pose = state_.pose;

@@ -32,6 +32,11 @@ struct FitterState {
   PoseVector pose;        // last frame's fitted pose
   TrackLabels labels;
   std::vector<Eigen::Vector3f> output;  // last frame's reported joints (smoothing)
+  // The torso's walking velocity on the floor (x, z; metres per frame,
+  // smoothed): a walking person faces where they go.
+  bool has_torso = false;
+  Eigen::Vector3f torso{0, 0, 0};
+  Eigen::Vector2f walk{0, 0};
 };
 
 struct FitInput {
@@ -54,6 +59,9 @@ class SkeletonFitter {
   static constexpr int kFirstFrameRounds = 10;
   // CCD sweeps within one round, at most (each sweep: every chain once).
   static constexpr int kMaxCcdSweeps = 12;
+  // Walking faster than this (metres per frame, 0.36 m/s at 30 fps) turns
+  // the torso toward the direction of travel (fitting.heading_from_walk).
+  static constexpr double kWalkingSpeed = 0.012;
 
   SkeletonFitter() { setParams({}); }
   explicit SkeletonFitter(const Params& params) { setParams(params); }
@@ -73,12 +81,15 @@ class SkeletonFitter {
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
   const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;
   int pathSlot(FeatureRole role) const { return static_cast<int>(role); }
+  void updateWalk(const FeatureSet& features);
+  Eigen::Vector3d facing(const PoseVector& pose) const;
 
   Params params_;
   const SkeletonModel* model_ = nullptr;
   std::unique_ptr<SkeletonKinematics> kinematics_;
   std::unique_ptr<PoseProblem> problem_;
   std::vector<FeatureRole> roles_;             // the model's end effectors
+  int yaw_dof_ = -1;                           // the root's yaw
   std::vector<SkeletonJoint> unfitted_joints_;  // the model's output joints, not yet placed
   TrackClassifier classifier_;
   NearestBodyPoints nearest_;

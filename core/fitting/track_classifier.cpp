@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace opensf {
 namespace {
 
@@ -26,12 +28,6 @@ const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks
   return nullptr;
 }
 
-// > 0 when `p` lies on the image's right of the line from `from` to `to`.
-float sideOf(cv::Point2f from, cv::Point2f to, cv::Point2f p) {
-  const cv::Point2f d1 = to - from, d2 = p - from;
-  return d1.x * d2.y - d1.y * d2.x;
-}
-
 constexpr double kGeometricHeadReach = 2.5;
 
 bool isLeft(FeatureRole r) { return r == FeatureRole::LeftHand || r == FeatureRole::LeftFoot; }
@@ -39,7 +35,8 @@ bool isLeft(FeatureRole r) { return r == FeatureRole::LeftHand || r == FeatureRo
 }  // namespace
 
 void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
-                               const std::vector<Track>& tracks, double size, TrackLabels& labels) const {
+                               const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
+                               TrackLabels& labels) const {
   // A label stays until its track is lost (the tracker drops it).
   std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
   if (!features.has_torso) return;
@@ -71,15 +68,17 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (best) labels.emplace_back(best->id, FeatureRole::Head);
   }
 
-  // Left and right by the torso -> head line; without a head role (the lower
-  // body) by the vertical through the torso.
+  // Left and right across the body: the person's right is the facing
+  // direction crossed with up (the torso -> head line; without a head role,
+  // the lower body, the vertical).
   const Track* head = trackOf(labels, tracks, FeatureRole::Head);
   const bool head_role = std::find(roles.begin(), roles.end(), FeatureRole::Head) != roles.end();
-  const cv::Point2f torso_px = features.torso_pixel;
-  const cv::Point2f up_px = head ? head->pixel : torso_px - cv::Point2f(0, 100);
+  const Eigen::Vector3d torso = features.torso.cast<double>();
+  const Eigen::Vector3d up = head ? (head->position.cast<double>() - torso) : Eigen::Vector3d(0, -1, 0);
+  const Eigen::Vector3d right = facing.cross(up);
   const auto sideMatches = [&](FeatureRole role, const Track& t) {
-    const float s = sideOf(torso_px, up_px, t.pixel);
-    return isLeft(role) ? s > 0 : s < 0;
+    const double s = (t.position.cast<double>() - torso).dot(right);
+    return isLeft(role) ? s < 0 : s > 0;
   };
 
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {

@@ -2,9 +2,11 @@
 // The classificators: which feature track is the head, a hand, a foot or the
 // manipulator's end. The manual's rules with their parameters: a label is
 // given once a track qualifies and stays until the track is lost; hands wait
-// for the head; left and right are the person's own, split by the 2D line
-// from the torso to the head (the person's left hand is on the image's right
-// in an unmirrored camera).
+// for the head; left and right are the person's own, split across the body:
+// by the side of the plane through the torso, the head and the direction the
+// torso faces (facing the camera, the person's left hand is on the image's
+// right in an unmirrored camera; side-on, the near hand is the side turned
+// toward the camera).
 //
 // The manual's hand and manipulator rules also wait for motion (a summed
 // mean speed). By default (fitting.classify_by_motion off) geometry stands in
@@ -33,9 +35,11 @@ class TrackClassifier {
   void setParams(const Params& params) { params_ = params; }
   // Updates `labels` for this frame: drops the labels of tracks gone, gives
   // the model's missing roles to tracks that qualify. `size` scales the
-  // geometric distances to the fitted body.
+  // geometric distances to the fitted body; `facing` (camera frame, unit) is
+  // the direction the torso faces, (0, 0, -1) toward the camera.
   void classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
-                const std::vector<Track>& tracks, double size, TrackLabels& labels) const;
+                const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
+                TrackLabels& labels) const;
 
  private:
   Params params_;
