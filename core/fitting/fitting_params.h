@@ -35,7 +35,8 @@ struct FittingParams {
       &minimizer);
     v({.key = "fitting.nn_depth_step", .label = "NN depth step", .unit = "px",
        .doc = "Pixels of the depth map skipped when building the body point cloud for nearest "
-              "neighbours.",
+              "neighbours (every n-th pixel of rows and columns). A user so near the camera that "
+              "the cloud would pass 2500 points is sampled more sparsely.",
        .min = 1, .max = 16, .step = 1, .manual = "setNNDepthStep"},
       &nn_depth_step);
     v({.key = "fitting.nn_depth_max_leaf_size", .label = "NN depth max leaf size",

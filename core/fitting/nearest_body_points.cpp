@@ -1,6 +1,7 @@
 #include "core/fitting/nearest_body_points.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <flann/flann.hpp>
 
@@ -46,22 +47,38 @@ int PointIndex::nearest(const Eigen::Vector3f& query, int k, std::vector<int>& i
   return k;
 }
 
-void NearestBodyPoints::buildCloud(const cv::Mat1w& depth, const cv::Mat1b& user_mask, const CameraIntrinsics& camera) {
+void NearestBodyPoints::setCloud(const cv::Mat1w& depth, const cv::Mat1b& user_mask, int user_pixels,
+                                 const CameraIntrinsics& camera) {
+  // Every step-th pixel of rows and columns: about pixels / step^2 points.
+  const int sparse = static_cast<int>(std::ceil(std::sqrt(std::max(0, user_pixels) / double(kMaxCloudPoints))));
+  cloud_step_ = std::max({1, params_.depth_step, sparse});
+  depth_ = &depth;
+  user_mask_ = &user_mask;
+  camera_ = &camera;
+  cloud_built_ = false;
+}
+
+PointIndex& NearestBodyPoints::cloud() {
+  if (cloud_built_) return cloud_;
+  cloud_built_ = true;
   std::vector<float> xyz;
-  const int step = std::max(1, params_.depth_step);
-  if (!depth.empty() && !user_mask.empty()) {
+  const int step = cloud_step_;
+  if (depth_ && user_mask_ && !depth_->empty() && !user_mask_->empty()) {
+    const cv::Mat1w& depth = *depth_;
+    const cv::Mat1b& user_mask = *user_mask_;
     xyz.reserve(3 * (user_mask.rows / step + 1) * (user_mask.cols / step + 1) / 4);
     for (int y = 0; y < user_mask.rows; y += step) {
       const auto* m = user_mask.ptr<std::uint8_t>(y);
       const auto* d = depth.ptr<std::uint16_t>(y);
       for (int x = 0; x < user_mask.cols; x += step) {
         if (!m[x] || !d[x]) continue;
-        const Eigen::Vector3f p = camera.backProject(static_cast<float>(x), static_cast<float>(y), d[x] * 0.001f);
+        const Eigen::Vector3f p = camera_->backProject(static_cast<float>(x), static_cast<float>(y), d[x] * 0.001f);
         xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
       }
     }
   }
   cloud_.build(std::move(xyz), params_.depth_max_leaf_size);
+  return cloud_;
 }
 
 void NearestBodyPoints::buildPath(int slot, const FeatureSet& features, int feature, const GeodesicMap& map) {
@@ -93,7 +110,7 @@ bool NearestBodyPoints::meanNearest(PointIndex& index, const Eigen::Vector3f& qu
 }
 
 bool NearestBodyPoints::meanNearestInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& mean) {
-  return meanNearest(cloud_, query, mean);
+  return meanNearest(cloud(), query, mean);
 }
 
 bool NearestBodyPoints::meanNearestOnPath(int slot, const Eigen::Vector3f& query, Eigen::Vector3f& mean) {
@@ -101,18 +118,20 @@ bool NearestBodyPoints::meanNearestOnPath(int slot, const Eigen::Vector3f& query
 }
 
 bool NearestBodyPoints::topmostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point) {
-  const int n = cloud_.nearest(query, kNeighbours, indices_);
+  PointIndex& index = cloud();
+  const int n = index.nearest(query, kNeighbours, indices_);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3f p = cloud_.point(indices_[i]);
+    const Eigen::Vector3f p = index.point(indices_[i]);
     if (i == 0 || p.y() < point.y()) point = p;
   }
   return n > 0;
 }
 
 bool NearestBodyPoints::foremostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point) {
-  const int n = cloud_.nearest(query, kNeighbours, indices_);
+  PointIndex& index = cloud();
+  const int n = index.nearest(query, kNeighbours, indices_);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3f p = cloud_.point(indices_[i]);
+    const Eigen::Vector3f p = index.point(indices_[i]);
     if (i == 0 || p.z() < point.z()) point = p;
   }
   return n > 0;

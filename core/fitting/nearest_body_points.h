@@ -53,11 +53,19 @@ class NearestBodyPoints {
   static constexpr int kNeighbours = 5;
 
   void setParams(const NearestBodyParams& params) { params_ = params; }
-  void buildCloud(const cv::Mat1w& depth, const cv::Mat1b& user_mask, const CameraIntrinsics& camera);
+  // This frame's user. The cloud's KD-tree is built on the first query only:
+  // most frames never ask (every joint has its feature, path or surface
+  // pixel), and the build was a fifth of the fitting's time. The images must
+  // outlive the frame's queries.
+  // `user_pixels` sets the sampling: every fitting.nn_depth_step-th pixel,
+  // sparser for a user so near the camera that the cloud would pass
+  // kMaxCloudPoints (the build's cost grows with it; 5 nearest points
+  // average the same surface).
+  void setCloud(const cv::Mat1w& depth, const cv::Mat1b& user_mask, int user_pixels, const CameraIntrinsics& camera);
+  static constexpr int kMaxCloudPoints = 2500;
   // The path of feature `feature` into slot `slot` (empty when feature < 0).
   void buildPath(int slot, const FeatureSet& features, int feature, const GeodesicMap& map);
 
-  bool hasCloud() const { return !cloud_.empty(); }
   bool hasPath(int slot) const { return slot < static_cast<int>(paths_.size()) && !paths_[slot].empty(); }
   // Mean of the k nearest cloud / path points; false when there are none.
   bool meanNearestInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& mean);
@@ -68,8 +76,14 @@ class NearestBodyPoints {
 
  private:
   bool meanNearest(PointIndex& index, const Eigen::Vector3f& query, Eigen::Vector3f& mean);
+  PointIndex& cloud();
 
   NearestBodyParams params_;
+  const cv::Mat1w* depth_ = nullptr;
+  const cv::Mat1b* user_mask_ = nullptr;
+  const CameraIntrinsics* camera_ = nullptr;
+  int cloud_step_ = 1;
+  bool cloud_built_ = false;
   PointIndex cloud_;
   std::vector<PointIndex> paths_;
   std::vector<int> indices_;

@@ -48,45 +48,188 @@ void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const 
   if (headingActive()) out[r++] = std::sqrt(heading_weight) * (pose[heading_dof] - heading) * kRadiansPerDegree;
 }
 
-// The squared norm of residuals(), without building the vector: CCD calls
-// this hundreds of times per frame.
+double PoseProblem::dofPrior(const PoseVector& pose, int i) const {
+  if (i == kin_->sizeIndex()) {
+    if (!optimise_size) return 0;
+    const double d = pose[i] - previous[i];
+    return size_pull * d * d;
+  }
+  const DofKind k = kin_->dof(i).kind;
+  if (isTranslation(k)) return 0;
+  const double d = (pose[i] - previous[i]) * (isRotation(k) ? kRadiansPerDegree : 1.0);
+  double e = angle_pull * d * d;
+  if (i == heading_dof && headingActive()) {
+    const double h = (pose[i] - heading) * kRadiansPerDegree;
+    e += heading_weight * h * h;
+  }
+  return e;
+}
+
+// The squared norm of residuals(), without building the vector.
 double PoseProblem::energy(const PoseVector& pose) const {
   kin_->forward(pose, posed_);
   double e = 0;
-  for (std::size_t j = 0; j < targets.size(); ++j) {
-    const JointTarget& t = targets[j];
-    if (t.active) e += t.weight * ((t.at_tip ? posed_.tip[j] : posed_.position[j]) - t.point).squaredNorm();
-  }
-  double pull = 0;
-  for (int i = 0; i < kin_->sizeIndex(); ++i) {
-    const DofKind k = kin_->dof(i).kind;
-    if (isTranslation(k)) continue;
-    const double d = (pose[i] - previous[i]) * (isRotation(k) ? kRadiansPerDegree : 1.0);
-    pull += d * d;
-  }
-  e += angle_pull * pull;
-  if (optimise_size) {
-    const double d = pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()];
-    e += size_pull * d * d;
-  }
-  if (headingActive()) {
-    const double d = (pose[heading_dof] - heading) * kRadiansPerDegree;
-    e += heading_weight * d * d;
-  }
+  for (std::size_t j = 0; j < targets.size(); ++j)
+    e += jointEnergy(static_cast<int>(j), posed_.position[j], posed_.tip[j]);
+  for (int i = 0; i <= kin_->sizeIndex(); ++i) e += dofPrior(pose, i);
   return e;
 }
 
 namespace {
 
-// Line search on one dof: step, reverse when the energy does not drop, halve
-// after both directions failed; stays inside [min, max].
-void lineSearch(const PoseProblem& problem, PoseVector& pose, int i, double min, double max, double step,
-                int max_steps, double& energy) {
-  double h = step;
+// CCD's energy, kept up to date dof by dof. A dof of joint J moves only J's
+// subtree, and moves it rigidly with J's frame: the subtree's positions and
+// tips are cached in J's frame, so a trial value costs J's own rotation and
+// two matrix-vector products per joint below it, not a forward pass of the
+// whole skeleton (which was 80% of the fitting's time).
+class CcdEnergy {
+ public:
+  CcdEnergy(const PoseProblem& problem, const PoseVector& pose)
+      : problem_(problem), kin_(problem.kinematics()) {
+    kin_.forward(pose, posed_);
+    joint_energy_.resize(posed_.position.size());
+    total_ = 0;
+    for (std::size_t j = 0; j < joint_energy_.size(); ++j) {
+      joint_energy_[j] = problem_.jointEnergy(static_cast<int>(j), posed_.position[j], posed_.tip[j]);
+      total_ += joint_energy_[j];
+    }
+    for (int i = 0; i <= kin_.sizeIndex(); ++i) total_ += problem_.dofPrior(pose, i);
+  }
+  double total() const { return total_; }
+
+  // Line search on one rotation or translation dof: step, reverse when the
+  // energy does not drop, halve after both directions failed; stays inside
+  // [min, max].
+  void lineSearch(PoseVector& pose, int i, double min, double max, double step, int max_steps) {
+    begin(pose, i);
+    double h = step;
+    int failures = 0;
+    for (int k = 0; k < max_steps; ++k) {
+      const double x = pose[i];
+      const double candidate = std::clamp(x + h, min, max);
+      if (candidate != x) {
+        pose[i] = candidate;
+        const double e = trial(pose, i);
+        if (e < total_) {
+          accept(e);
+          failures = 0;
+          continue;
+        }
+        pose[i] = x;
+      }
+      h = -h;
+      if (++failures == 2) {
+        h *= 0.5;
+        failures = 0;
+      }
+    }
+    end(pose, i);
+  }
+
+ private:
+  // Caches the subtree of dof i's joint in that joint's frame.
+  void begin(const PoseVector& pose, int i) {
+    joint_ = kin_.dofJoint(i);
+    const std::vector<int>& sub = kin_.subtree(joint_);
+    const Eigen::Matrix3d to_local = posed_.frame[joint_].transpose();
+    const Eigen::Vector3d origin = posed_.position[joint_];
+    local_position_.resize(sub.size());
+    local_tip_.resize(sub.size());
+    local_frame_.resize(sub.size());
+    // A rotation dof's joint frame is parent * (the dofs before) * R(value) *
+    // (the dofs after): one sine and cosine per trial.
+    kind_ = kin_.dof(i).kind;
+    origin_ = posed_.position[joint_];
+    if (kind_ == DofKind::RotateX || kind_ == DofKind::RotateY || kind_ == DofKind::RotateZ) {
+      const int parent = kin_.model().joints[joint_].parent;
+      before_ = parent >= 0 ? posed_.frame[parent] : Eigen::Matrix3d::Identity();
+      after_.setIdentity();
+      const int first = kin_.dofBegin(joint_);
+      const int count = static_cast<int>(kin_.model().joints[joint_].dofs.size());
+      for (int d = first; d < first + count; ++d) {
+        const Eigen::Matrix3d r = SkeletonKinematics::rotation(kin_.dof(d).kind, pose[d]);
+        if (d < i) before_ = before_ * r;
+        if (d > i) after_ = after_ * r;
+      }
+    }
+    fixed_ = total_ - problem_.dofPrior(pose, i);
+    for (std::size_t s = 0; s < sub.size(); ++s) {
+      const int k = sub[s];
+      local_position_[s] = to_local * (posed_.position[k] - origin);
+      local_tip_[s] = to_local * (posed_.tip[k] - origin);
+      local_frame_[s] = to_local * posed_.frame[k];
+      fixed_ -= joint_energy_[k];
+    }
+    dirty_ = false;
+  }
+  // The energy with pose[i] changed.
+  double trial(const PoseVector& pose, int i) {
+    place(pose, i);
+    const std::vector<int>& sub = kin_.subtree(joint_);
+    double e = fixed_ + problem_.dofPrior(pose, i);
+    for (std::size_t s = 0; s < sub.size(); ++s)
+      e += problem_.jointEnergy(sub[s], trial_origin_ + trial_frame_ * local_position_[s],
+                                trial_origin_ + trial_frame_ * local_tip_[s]);
+    return e;
+  }
+  void accept(double e) {
+    total_ = e;
+    dirty_ = true;
+  }
+  // Joint J's origin and frame with pose[i] as it is now.
+  void place(const PoseVector& pose, int i) {
+    switch (kind_) {
+      case DofKind::RotateX:
+      case DofKind::RotateY:
+      case DofKind::RotateZ:
+        trial_origin_ = origin_;
+        trial_frame_ = before_ * SkeletonKinematics::rotation(kind_, pose[i]) * after_;
+        break;
+      default:  // translations, extension: the joint's own placement
+        kin_.place(joint_, pose, posed_, trial_origin_, trial_frame_);
+        break;
+    }
+  }
+  // Writes the accepted placement back into the posed joints.
+  void end(const PoseVector& pose, int i) {
+    if (!dirty_) return;
+    place(pose, i);
+    const std::vector<int>& sub = kin_.subtree(joint_);
+    for (std::size_t s = 0; s < sub.size(); ++s) {
+      const int k = sub[s];
+      posed_.position[k] = trial_origin_ + trial_frame_ * local_position_[s];
+      posed_.tip[k] = trial_origin_ + trial_frame_ * local_tip_[s];
+      posed_.frame[k] = trial_frame_ * local_frame_[s];
+      joint_energy_[k] = problem_.jointEnergy(k, posed_.position[k], posed_.tip[k]);
+    }
+  }
+
+  const PoseProblem& problem_;
+  const SkeletonKinematics& kin_;
+  PosedJoints posed_;
+  std::vector<double> joint_energy_;
+  double total_ = 0;
+  // The line search in progress.
+  int joint_ = 0;
+  DofKind kind_ = DofKind::RotateX;
+  Eigen::Vector3d origin_;
+  Eigen::Matrix3d before_, after_;
+  double fixed_ = 0;  // the energy of everything the dof does not move
+  bool dirty_ = false;
+  Eigen::Vector3d trial_origin_;
+  Eigen::Matrix3d trial_frame_;
+  std::vector<Eigen::Vector3d> local_position_, local_tip_;
+  std::vector<Eigen::Matrix3d> local_frame_;
+};
+
+// The size scales every bone: a plain line search on the whole energy.
+void sizeLineSearch(const PoseProblem& problem, PoseVector& pose, int max_steps, double& energy) {
+  const int i = problem.kinematics().sizeIndex();
+  double h = 0.02;
   int failures = 0;
   for (int k = 0; k < max_steps; ++k) {
     const double x = pose[i];
-    const double candidate = std::clamp(x + h, min, max);
+    const double candidate = std::clamp(x + h, SkeletonKinematics::kMinSize, SkeletonKinematics::kMaxSize);
     if (candidate != x) {
       pose[i] = candidate;
       const double e = problem.energy(pose);
@@ -111,21 +254,20 @@ MinimiserReport minimiseCcd(const PoseProblem& problem, PoseVector& pose, int ma
   const SkeletonKinematics& kin = problem.kinematics();
   const auto& joints = kin.model().joints;
   kin.clamp(pose);
-  double energy = problem.energy(pose);
+  CcdEnergy energy(problem, pose);
   for (int effector = 0; effector < static_cast<int>(joints.size()); ++effector) {
     if (joints[effector].energy != JointEnergy::Feature) continue;
     for (int j = effector; j >= 0; j = joints[j].parent) {
       const int begin = kin.dofBegin(j);
       for (int d = 0; d < static_cast<int>(joints[j].dofs.size()); ++d) {
         const Dof& dof = joints[j].dofs[d];
-        lineSearch(problem, pose, begin + d, dof.min, dof.max, dof.step, max_line_steps, energy);
+        energy.lineSearch(pose, begin + d, dof.min, dof.max, dof.step, max_line_steps);
       }
     }
   }
-  if (problem.optimise_size)
-    lineSearch(problem, pose, kin.sizeIndex(), SkeletonKinematics::kMinSize, SkeletonKinematics::kMaxSize, 0.02,
-               max_line_steps, energy);
-  return {energy, 1};
+  double e = energy.total();
+  if (problem.optimise_size) sizeLineSearch(problem, pose, max_line_steps, e);
+  return {e, 1};
 }
 
 namespace {

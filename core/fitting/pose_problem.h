@@ -41,6 +41,13 @@ class PoseProblem {
   void residuals(const PoseVector& pose, Eigen::VectorXd& out) const;
   double energy(const PoseVector& pose) const;
   bool headingActive() const { return heading_dof >= 0 && heading_weight > 0; }
+  // The energy's parts: joint j's target term at its position and tip, and
+  // the prior on dof i (the pull, the heading; the size's pull at sizeIndex).
+  double jointEnergy(int j, const Eigen::Vector3d& position, const Eigen::Vector3d& tip) const {
+    const JointTarget& t = targets[j];
+    return t.active ? t.weight * ((t.at_tip ? tip : position) - t.point).squaredNorm() : 0.0;
+  }
+  double dofPrior(const PoseVector& pose, int i) const;
 
  private:
   const SkeletonKinematics* kin_;

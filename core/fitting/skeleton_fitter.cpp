@@ -222,7 +222,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   const double size = state_.pose[kin.sizeIndex()];
   classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels);
 
-  nearest_.buildCloud(in.depth, in.segment.user_mask, in.camera);
+  nearest_.setCloud(in.depth, in.segment.user_mask, in.segment.user_pixels, in.camera);
   for (const auto& j : joints) {
     if (j.energy != JointEnergy::Feature) continue;
     const Track* track = labelledTrack(in.tracks, j.role);

@@ -255,6 +255,15 @@ SkeletonKinematics::SkeletonKinematics(const SkeletonModel& model) : model_(&mod
       ++dof_count_;
     }
   }
+  // Parents come before children, so a joint's subtree is every later joint
+  // whose chain of parents reaches it.
+  subtree_.resize(model.joints.size());
+  for (int j = 0; j < static_cast<int>(model.joints.size()); ++j)
+    for (int k = j; k < static_cast<int>(model.joints.size()); ++k) {
+      int a = k;
+      while (a > j) a = model.joints[a].parent;
+      if (a == j) subtree_[j].push_back(k);
+    }
 }
 
 PoseVector SkeletonKinematics::restPose(const Eigen::Vector3d& root, double size) const {
@@ -274,6 +283,32 @@ void SkeletonKinematics::clamp(PoseVector& pose) const {
   pose[dof_count_] = std::clamp(pose[dof_count_], kMinSize, kMaxSize);
 }
 
+Mat3 SkeletonKinematics::rotation(DofKind kind, double degrees) { return elementary(kind, degrees); }
+
+void SkeletonKinematics::place(int j, const PoseVector& pose, const PosedJoints& out, Vec3& position,
+                               Mat3& frame) const {
+  const JointDef& def = model_->joints[j];
+  position = Vec3::Zero();
+  frame = Mat3::Identity();
+  double extend = 1.0;
+  int k = dof_begin_[j];
+  for (const auto& d : def.dofs) {
+    const double v = pose[k++];
+    switch (d.kind) {
+      case DofKind::TranslateX: position.x() = v; break;
+      case DofKind::TranslateY: position.y() = v; break;
+      case DofKind::TranslateZ: position.z() = v; break;
+      case DofKind::Extend: extend = v; break;
+      default: frame = frame * elementary(d.kind, v); break;
+    }
+  }
+  if (def.parent >= 0) {
+    const Mat3& parent_frame = out.frame[def.parent];
+    position = out.position[def.parent] + parent_frame * (def.offset * (pose[dof_count_] * extend));
+    frame = parent_frame * frame;
+  }
+}
+
 void SkeletonKinematics::forward(const PoseVector& pose, PosedJoints& out) const {
   const auto& joints = model_->joints;
   const std::size_t n = joints.size();
@@ -282,29 +317,8 @@ void SkeletonKinematics::forward(const PoseVector& pose, PosedJoints& out) const
   out.tip.resize(n);
   const double size = pose[dof_count_];
   for (std::size_t j = 0; j < n; ++j) {
-    const JointDef& def = joints[j];
-    Vec3 position = Vec3::Zero();
-    Mat3 frame = Mat3::Identity();
-    double extend = 1.0;
-    int k = dof_begin_[j];
-    for (const auto& d : def.dofs) {
-      const double v = pose[k++];
-      switch (d.kind) {
-        case DofKind::TranslateX: position.x() = v; break;
-        case DofKind::TranslateY: position.y() = v; break;
-        case DofKind::TranslateZ: position.z() = v; break;
-        case DofKind::Extend: extend = v; break;
-        default: frame = frame * elementary(d.kind, v); break;
-      }
-    }
-    if (def.parent >= 0) {
-      const Mat3& parent_frame = out.frame[def.parent];
-      position = out.position[def.parent] + parent_frame * (def.offset * (size * extend));
-      frame = parent_frame * frame;
-    }
-    out.position[j] = position;
-    out.frame[j] = frame;
-    out.tip[j] = position + frame * (def.tip * size);
+    place(static_cast<int>(j), pose, out, out.position[j], out.frame[j]);
+    out.tip[j] = out.position[j] + out.frame[j] * (joints[j].tip * size);
   }
 }
 

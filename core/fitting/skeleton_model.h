@@ -90,6 +90,14 @@ class SkeletonKinematics {
   // Clamps every entry into its limits.
   void clamp(PoseVector& pose) const;
   void forward(const PoseVector& pose, PosedJoints& out) const;
+  // Joint j's position and frame from its parent's (already in `out`) and
+  // its own dofs; what forward() does per joint.
+  void place(int j, const PoseVector& pose, const PosedJoints& out, Eigen::Vector3d& position,
+             Eigen::Matrix3d& frame) const;
+  // The rotation of one rotational dof kind by `degrees` (identity otherwise).
+  static Eigen::Matrix3d rotation(DofKind kind, double degrees);
+  // Joint j and every joint below it (j first): the joints a dof of j moves.
+  const std::vector<int>& subtree(int j) const { return subtree_[j]; }
 
   static constexpr double kMinSize = 0.75, kMaxSize = 1.25;
 
@@ -99,6 +107,7 @@ class SkeletonKinematics {
   std::vector<int> dof_begin_;
   std::vector<int> dof_joint_;
   std::vector<const Dof*> dofs_;
+  std::vector<std::vector<int>> subtree_;
 };
 
 }  // namespace opensf
