@@ -12,6 +12,8 @@
 #include <libfreenect.h>
 
 #include "core/io/background_recorder.h"
+#include "core/params/preset.h"
+#include "core/session/tracking_session.h"
 #include "core/sources/freenect_source.h"
 #include "core/sources/openni_source.h"
 #include "core/sources/prefetcher.h"
@@ -86,6 +88,58 @@ TEST(OpenNIDummy, RecordsAnyLiveSessionIntoTheProjectFormat) {
   RecordingSource recording(dir / "rec");
   EXPECT_EQ(recording.info().frame_count, 6);
   EXPECT_EQ(recording.info().intrinsics, source->info().intrinsics);
+}
+
+// The workbench's recorder: the .oni target is offered for an OpenNI2 device
+// only; recording N frames through the session writes a non-empty .oni and
+// the preset in use beside it. Playback of the file is not checked (see
+// RecordsToOniWhileStreaming: libOniFile plays no frames of a Dummy recording).
+TEST(OpenNIDummy, TheSessionRecordsOniFromAnOpenNIDeviceWithItsPreset) {
+  using namespace std::chrono_literals;
+  test::TempDir dir;
+  ParamSet params;
+  params.playback.pause = true;
+  params.segmentation.threshold = 0.2;  // not the default: the preset must carry it
+  TrackingSession session(params);
+  const auto run = [&](SessionCommand command) {
+    EXPECT_TRUE(session.waitFor(session.post(std::move(command)), 20s));
+    return session.status();
+  };
+
+  SessionStatus status = run(command::Open{"synthetic"});
+  EXPECT_FALSE(status.can_record_oni);
+  status = run(command::StartRecording{dir / "synthetic.oni"});
+  EXPECT_FALSE(status.recording);
+  EXPECT_NE(status.error.find("not one; record to a folder"), std::string::npos) << status.error;
+  EXPECT_FALSE(std::filesystem::exists(dir / "synthetic.oni.preset.json"));
+
+  status = run(command::Open{"openni:Dummy"});
+  ASSERT_TRUE(status.error.empty() || status.source_kind == "openni") << status.error;
+  EXPECT_EQ(status.source_kind, "openni");
+  EXPECT_TRUE(status.can_record_oni);
+  const auto file = dir / "takes" / "dummy.oni";
+  status = run(command::StartRecording{file});
+  ASSERT_TRUE(status.recording) << status.error;
+  EXPECT_TRUE(status.recording_oni);
+  constexpr int kFrames = 10;
+  status = run(command::Step{kFrames});
+  EXPECT_EQ(status.recording_written, kFrames);
+  status = run(command::StopRecording{});
+  EXPECT_FALSE(status.recording);
+  EXPECT_EQ(status.recording_folder, file.string());
+
+  ASSERT_TRUE(std::filesystem::exists(file));
+  EXPECT_GT(std::filesystem::file_size(file), 1000u);
+  const auto preset = dir / "takes" / "dummy.oni.preset.json";
+  ASSERT_TRUE(std::filesystem::exists(preset));
+  ParamSet loaded;
+  loadPreset(preset, loaded);
+  EXPECT_DOUBLE_EQ(loaded.segmentation.threshold, 0.2);
+
+  // A second take to the same file is refused before anything is written.
+  status = run(command::StartRecording{file});
+  EXPECT_FALSE(status.recording);
+  EXPECT_NE(status.error.find("exists"), std::string::npos) << status.error;
 }
 
 TEST(OpenNIBadInput, EachGivesOneClearMessage) {

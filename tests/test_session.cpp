@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "core/io/recording.h"
@@ -138,6 +140,52 @@ TEST(TrackingSession, SteppingBackGivesTheFirstPassResult) {
   EXPECT_EQ(again->index, 2);
   EXPECT_EQ(again->valid_pixels, first->valid_pixels);
   EXPECT_EQ(cv::countNonZero(again->depth != first->depth), 0);
+}
+
+// The capture thread reads ahead while playing; a seek stops it and playback
+// goes on from the frame sought, in order, nothing from before the seek.
+TEST(TrackingSession, ASeekWhilePlayingContinuesInOrderFromTheFrameSought) {
+  test::TempDir dir("session");
+  TrackingSession session(pausedParams());
+  run(session, command::Open{writeRecording(dir, 40).string()});
+  run(session, command::SetSpeed{0.5});  // 15 frames a second: the seek lands mid-play
+  run(session, command::Play{});
+  for (int i = 0; i < 500 && session.status().frame_index < 2; ++i) std::this_thread::sleep_for(2ms);
+  run(session, command::Seek{30});
+  for (int i = 0; i < 1000 && session.status().frame_index < 33; ++i) std::this_thread::sleep_for(2ms);
+  run(session, command::Pause{});
+  // Shown: 0, 1, ..., k (before the seek), then 30, 31, ... (after it).
+  std::vector<std::int64_t> shown;
+  const TimingHistory timings = session.timings();
+  for (const TimingSample& sample : timings.samples()) shown.push_back(sample.frame_index);
+  const auto seek = std::find(shown.begin(), shown.end(), 30);
+  ASSERT_NE(seek, shown.end());
+  ASSERT_GE(seek - shown.begin(), 3);
+  for (auto it = shown.begin(); it != shown.end(); ++it) {
+    const std::int64_t expected = it < seek ? it - shown.begin() : 30 + (it - seek);
+    EXPECT_EQ(*it, expected) << "frame " << (it - shown.begin()) << " shown";
+  }
+  const std::vector<std::int64_t> after_seek(seek, shown.end());
+  ASSERT_GE(after_seek.size(), 4u);
+  EXPECT_EQ(session.latestResult()->depth(20, 20), 1000 + 10 * after_seek.back());
+}
+
+// A live camera is read by the capture thread all the time it is open: while
+// paused its frames are drained (never piling up in the driver) and a step
+// shows the newest one, not one queued long ago.
+TEST(TrackingSession, ALiveCameraIsDrainedWhilePausedAndAStepShowsItsNewestFrame) {
+  test::TempDir dir("session");
+  TrackingSession session(pausedParams());
+  SessionStatus status = run(session, command::Open{"live:" + writeRecording(dir, 5).string()});
+  EXPECT_FALSE(status.seekable);
+  const std::int64_t first = status.frame_index;
+  EXPECT_GE(first, 0);
+  std::this_thread::sleep_for(400ms);  // about 12 frames at 30 fps
+  status = run(session, command::Step{1});
+  EXPECT_GE(status.frame_index, first + 3) << "a step shows the camera's newest frame";
+  EXPECT_FALSE(status.playing);
+  const SessionStatus bad = run(session, command::Step{-1});
+  EXPECT_NE(bad.error.find("live source"), std::string::npos) << bad.error;
 }
 
 TEST(Script, ABadLineNamesItsNumber) {

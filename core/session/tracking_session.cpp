@@ -5,18 +5,19 @@
 #include <utility>
 
 #include "core/params/preset.h"
+#include "core/sources/openni_source.h"
 #include "core/sources/source_factory.h"
 #include "core/util/error.h"
 
 namespace opensf {
 namespace {
 
-// Falling further behind than this (a slow frame, a debugger stop) restarts
-// the pacing clock instead of racing through frames to catch up.
-constexpr auto kMaxLag = std::chrono::milliseconds(250);
-// Gaps between timestamps outside (0, kMaxGap] seconds are not trusted for
-// pacing; 1/fps is used instead.
-constexpr double kMaxGap = 5.0;
+// How long a step or an open waits for a live camera's next frame before
+// saying it has none (the tracking thread only: the UI never waits).
+constexpr auto kLiveFrameWait = std::chrono::seconds(5);
+// Live frames queued: few, so what is shown is close to what the camera sees.
+constexpr std::size_t kLiveQueue = 2;
+constexpr std::size_t kRecordedQueue = 4;
 
 bool isPlaybackKey(const std::string& key) { return key.rfind("playback.", 0) == 0; }
 
@@ -43,6 +44,8 @@ TrackingSession::~TrackingSession() {
   }
   queue_cv_.notify_all();
   thread_.join();
+  read_ahead_.reset();  // its callback wakes this session: stopped before the rest goes
+  if (oni_recording_) static_cast<OpenNIDeviceSource&>(*source_).stopOniRecording();
   if (closer_.joinable()) closer_.join();
   if (recorder_) recorder_->stop();
 }
@@ -71,6 +74,8 @@ SessionStatus TrackingSession::status() const {
     status.recording_written = stats.written;
     status.recording_dropped = stats.dropped;
     status.recording_seconds = std::chrono::duration<double>(Clock::now() - recording_started_).count();
+  } else if (status.recording) {
+    status.recording_seconds = std::chrono::duration<double>(Clock::now() - recording_started_).count();
   }
   return status;
 }
@@ -96,11 +101,12 @@ void TrackingSession::run() {
     std::uint64_t serial = 0;
     {
       std::unique_lock lock(queue_mutex_);
-      const auto ready = [this] { return stopping_ || !queue_.empty(); };
-      if (const auto due = nextDue())
-        queue_cv_.wait_until(lock, *due, ready);
-      else
-        queue_cv_.wait(lock, ready);
+      // read_ahead_ belongs to this thread; its callback takes queue_mutex_
+      // before notifying, so a frame queued after this check still wakes us.
+      // Playing without one (a step or a wrap stopped it): start it now.
+      queue_cv_.wait(lock, [this] {
+        return stopping_ || !queue_.empty() || (playing_ && (!read_ahead_ || read_ahead_->ready()));
+      });
       if (stopping_) return;
       batch.swap(queue_);
       serial = posted_;
@@ -193,13 +199,13 @@ void TrackingSession::openNamed(const std::string& name) {
   auto source = openSource(name, params_);
   auto pipeline = std::make_unique<Pipeline>(params_, source->info().intrinsics);
   stopRecording();  // a recording holds one source's frames
+  stopReadAhead();  // it reads the old source
   source_ = std::move(source);
   pipeline_ = std::move(pipeline);
   current_ = -1;
   current_timestamp_ = 0;
   next_sequential_ = 0;
   states_.clear();
-  prefetched_.reset();
   requested_ = 0;
   reprocess_ = false;
   {
@@ -209,6 +215,8 @@ void TrackingSession::openNamed(const std::string& name) {
     const SourceInfo& info = source_->info();
     status_.source_name = info.name;
     status_.source_description = info.description;
+    status_.source_kind = info.kind;
+    status_.can_record_oni = dynamic_cast<OpenNIDeviceSource*>(source_.get()) != nullptr;
     status_.source_notes = info.notes;
     status_.seekable = source_->seekable();
     status_.frame_count = info.frame_count;
@@ -228,6 +236,7 @@ void TrackingSession::setParam(const std::string& key, const ParamValue& value) 
 }
 
 void TrackingSession::paramsChanged(bool affects_result, const ParamSet& before) {
+  if (read_ahead_) read_ahead_->setPlayback(readAheadPlayback());
   if (affects_result && pipeline_) {
     pipeline_->setParams(params_);
     // The kept states after the frame on show came from the old values. A
@@ -252,8 +261,10 @@ void TrackingSession::setPlaying(bool playing) {
   playing = playing && source_ != nullptr;
   if (playing && !playing_ && recorded() && current_ >= lastIndex() && !requested_) requestFrame(0);
   playing_ = playing;
-  last_due_ = Clock::now();
-  if (!playing_) shown_times_.clear();
+  if (!playing_) {
+    shown_times_.clear();
+    if (recorded()) stopReadAhead();  // a live camera keeps being drained
+  }
   std::lock_guard lock(publish_mutex_);
   if (params_.playback.pause == playing_) {
     params_.playback.pause = !playing_;
@@ -273,13 +284,12 @@ void TrackingSession::stepBy(std::int64_t count) {
     return;
   }
   if (count < 0) throw Error("cannot step back: " + source_->info().name + " is a live source");
-  for (std::int64_t i = 0; i < count; ++i) showFrame(current_ + 1);
+  for (std::int64_t i = 0; i < count; ++i) showLiveFrame();
 }
 
 void TrackingSession::requestFrame(std::int64_t index) {
   requested_ = index;
-  prefetched_.reset();
-  last_due_ = Clock::now();
+  if (recorded()) stopReadAhead();  // what it read follows the old position
 }
 
 void TrackingSession::showRequestedFrame() {
@@ -296,17 +306,39 @@ void TrackingSession::showRequestedFrame() {
 }
 
 void TrackingSession::showFrame(std::int64_t index) {
-  Frame frame;
-  if (RecordedSource* rec = recorded()) {
-    prepareStateFor(index);
-    rec->seek(index);
-    if (!rec->read(frame)) throw Error("could not read frame " + std::to_string(index) + " of " + rec->info().name);
-  } else if (!source_->read(frame)) {
-    setPlaying(false);
-    note(source_->info().name + " has no more frames");
+  RecordedSource* rec = recorded();
+  if (!rec) {
+    showLiveFrame();
     return;
   }
+  stopReadAhead();  // this thread reads the source now
+  Frame frame;
+  prepareStateFor(index);
+  rec->seek(index);
+  if (!rec->read(frame)) throw Error("could not read frame " + std::to_string(index) + " of " + rec->info().name);
   processAndPublish(frame);
+}
+
+// A live source's newest frame: the queued ones are older than what the
+// camera sees now. Waits (bounded) when none has arrived yet.
+void TrackingSession::showLiveFrame() {
+  Prefetcher& camera = readAhead();
+  std::optional<Frame> frame = camera.tryNext();
+  while (frame) {
+    std::optional<Frame> newer = camera.tryNext();
+    if (!newer) break;
+    frame = std::move(newer);
+  }
+  if (!frame) frame = camera.nextFor(kLiveFrameWait);
+  if (frame) {
+    processAndPublish(*frame);
+  } else if (camera.finished()) {
+    setPlaying(false);
+    note(source_->info().name + " has no more frames");
+  } else {
+    note("no frame from " + source_->info().name + " within " +
+         std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kLiveFrameWait).count()) + " s");
+  }
 }
 
 // The pipeline must hold the temporal state it had just before frame `index`
@@ -317,6 +349,7 @@ void TrackingSession::showFrame(std::int64_t index) {
 // uses the current parameters.
 void TrackingSession::prepareStateFor(std::int64_t index) {
   if (index == next_sequential_) return;
+  stopReadAhead();  // replaying reads the source here
   RecordedSource* rec = recorded();
   std::int64_t from = 0;
   const PipelineState* kept = states_.latestAtOrBefore(index, from);
@@ -346,47 +379,57 @@ void TrackingSession::keepState(std::int64_t index) {
   states_.store(index, pipeline_->saveState(), index);
 }
 
-bool TrackingSession::prefetchNext() {
-  if (prefetched_) return true;
-  Frame frame;
+PlaybackParams TrackingSession::readAheadPlayback() const {
+  PlaybackParams playback = params_.playback;
+  playback.pause = false;  // a recording's read-ahead exists only while it plays
+  return playback;
+}
+
+void TrackingSession::wakeUp() {
+  { std::lock_guard lock(queue_mutex_); }  // run() is either before its check or waiting
+  queue_cv_.notify_all();
+}
+
+// Started from the frame after the one on show (the first, after the last
+// with repeat), paced from the frame on show.
+Prefetcher& TrackingSession::readAhead() {
+  if (read_ahead_) return *read_ahead_;
+  std::optional<double> paced_after;
+  std::size_t queue_size = kLiveQueue;
   if (RecordedSource* rec = recorded()) {
-    std::int64_t next = current_ + 1;
-    if (next > lastIndex()) {
-      if (!params_.playback.repeat) return false;
-      next = 0;
-    }
-    prepareStateFor(next);
+    const std::int64_t next = current_ + 1 > lastIndex() ? 0 : current_ + 1;
     rec->seek(next);
-    if (!rec->read(frame)) return false;
-  } else if (!source_->read(frame)) {
-    return false;
+    if (current_ >= 0) paced_after = current_timestamp_;
+    queue_size = kRecordedQueue;
   }
-  prefetched_ = std::move(frame);
-  return true;
+  read_ahead_ = std::make_unique<Prefetcher>(*source_, readAheadPlayback(), queue_size, [this] { wakeUp(); }, paced_after);
+  return *read_ahead_;
 }
 
-std::optional<TrackingSession::Clock::time_point> TrackingSession::nextDue() const {
-  if (!playing_) return std::nullopt;
-  if (!prefetched_ || params_.playback.speed <= 0) return Clock::now();
-  double gap = prefetched_->timestamp - current_timestamp_;
-  if (gap <= 0 || gap > kMaxGap) gap = 1.0 / std::max(1.0, source_->info().fps);
-  const auto wait = std::chrono::duration<double>(gap / params_.playback.speed);
-  return last_due_ + std::chrono::duration_cast<Clock::duration>(wait);
-}
+void TrackingSession::stopReadAhead() { read_ahead_.reset(); }
 
+// Shows the next frame the capture thread has ready; run() waits for one.
 void TrackingSession::advancePlayback() {
-  if (!prefetchNext()) {
-    setPlaying(false);
-    note("end of " + source_->info().name);
+  Prefetcher& frames = readAhead();
+  std::optional<Frame> frame = frames.tryNext();  // throws the source's error
+  if (!frame) {
+    if (frames.finished()) {
+      setPlaying(false);
+      note(recorded() ? "end of " + source_->info().name : source_->info().name + " has no more frames");
+    }
     return;
   }
-  const auto due = *nextDue();
-  const auto now = Clock::now();
-  if (now < due) return;  // run() sleeps until then, or until a command arrives
-  Frame frame = std::move(*prefetched_);
-  prefetched_.reset();
-  processAndPublish(frame);
-  last_due_ = (now - due > kMaxLag) ? now : due;
+  if (RecordedSource* rec = recorded(); rec && frame->index != next_sequential_) {
+    // A wrap to the first frame (repeat), after which repeat may have been
+    // switched off.
+    if (frame->index < next_sequential_ && !params_.playback.repeat) {
+      setPlaying(false);
+      note("end of " + rec->info().name);
+      return;
+    }
+    prepareStateFor(frame->index);  // stops the read-ahead: restarted after this frame
+  }
+  processAndPublish(*frame);
 }
 
 void TrackingSession::processAndPublish(const Frame& frame) {
@@ -399,7 +442,6 @@ void TrackingSession::processAndPublish(const Frame& frame) {
   next_sequential_ = current_ + 1;
 
   const auto now = Clock::now();
-  last_due_ = now;
   shown_times_.push_back(now);
   while (!shown_times_.empty() && now - shown_times_.front() > std::chrono::seconds(1)) shown_times_.pop_front();
 
@@ -415,10 +457,16 @@ void TrackingSession::processAndPublish(const Frame& frame) {
   status_.frames_replayed = frames_replayed_;
 }
 
-void TrackingSession::startRecording(const std::filesystem::path& folder) {
+void TrackingSession::startRecording(const std::filesystem::path& target) {
   if (!source_) throw Error("cannot record: no source is open");
   if (recorder_) throw Error("already recording to " + recorder_->folder().string() + "; stop that first");
-  if (folder.empty()) throw Error("cannot record: no recording folder given");
+  if (oni_recording_) throw Error("already recording to .oni; stop that first");
+  if (target.empty()) throw Error("cannot record: no recording folder given");
+  if (target.extension() == ".oni") {
+    startOniRecording(target);
+    return;
+  }
+  const std::filesystem::path& folder = target;
   const SourceInfo& info = source_->info();
   // The writer opens (and checks) the folder here; its thread does the rest.
   auto recorder = std::make_shared<BackgroundRecorder>(
@@ -429,12 +477,55 @@ void TrackingSession::startRecording(const std::filesystem::path& folder) {
   recording_started_ = Clock::now();
   status_.recording = true;
   status_.recording_folder = folder.string();
+  status_.recording_oni = false;
   status_.recording_written = status_.recording_dropped = 0;
   status_.recording_seconds = 0;
   status_.message = "recording to " + folder.string();
 }
 
+// OpenNI2's own recorder on the device's streams (the manual's
+// startRecording); the preset in use goes beside it, FILE.oni.preset.json.
+void TrackingSession::startOniRecording(const std::filesystem::path& file) {
+  auto* device = dynamic_cast<OpenNIDeviceSource*>(source_.get());
+  if (!device)
+    throw Error("cannot record " + file.filename().string() + ": .oni files are written by OpenNI2 from an OpenNI2 "
+                "device, and " + source_->info().name + " is not one; record to a folder instead");
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec)) throw Error(file.string() + " exists; choose a new file");
+  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path(), ec);
+  const std::filesystem::path preset = file.string() + ".preset.json";
+  savePreset(preset, params_);
+  stopReadAhead();  // the capture thread reads the device's stream the recorder attaches to
+  try {
+    device->startOniRecording(file);
+  } catch (...) {
+    std::filesystem::remove(preset, ec);
+    throw;
+  }
+  oni_recording_ = true;
+  oni_frames_ = 0;
+  std::lock_guard lock(publish_mutex_);
+  recording_started_ = Clock::now();
+  status_.recording = true;
+  status_.recording_oni = true;
+  status_.recording_folder = file.string();
+  status_.recording_written = status_.recording_dropped = 0;
+  status_.recording_seconds = 0;
+  status_.message = "recording to " + file.string() + " (OpenNI2), preset in " + preset.filename().string();
+}
+
 void TrackingSession::stopRecording() {
+  if (oni_recording_) {
+    stopReadAhead();
+    static_cast<OpenNIDeviceSource&>(*source_).stopOniRecording();
+    oni_recording_ = false;
+    std::lock_guard lock(publish_mutex_);
+    status_.recording = false;
+    status_.recording_seconds = std::chrono::duration<double>(Clock::now() - recording_started_).count();
+    status_.message = "recorded " + status_.recording_folder + " (OpenNI2; " + std::to_string(oni_frames_) +
+                      " frames shown while recording)";
+    return;
+  }
   std::shared_ptr<BackgroundRecorder> recorder;
   {
     std::lock_guard lock(publish_mutex_);
@@ -462,6 +553,11 @@ void TrackingSession::stopRecording() {
 // Every new frame on show goes to the recorder without waiting: when the
 // writer is behind, the frame is dropped and counted.
 void TrackingSession::recordShown(const Frame& frame) {
+  if (oni_recording_) {
+    std::lock_guard lock(publish_mutex_);
+    status_.recording_written = ++oni_frames_;
+    return;
+  }
   if (!recorder_ || frame.index == last_recorded_) return;
   recorder_->record(frame);
   last_recorded_ = frame.index;

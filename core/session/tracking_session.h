@@ -22,6 +22,7 @@
 #include "core/session/session_command.h"
 #include "core/session/state_cache.h"
 #include "core/session/timing_history.h"
+#include "core/sources/prefetcher.h"
 #include "core/sources/source.h"
 
 namespace opensf {
@@ -29,6 +30,9 @@ namespace opensf {
 struct SessionStatus {
   std::string source_name;  // empty while nothing is open
   std::string source_description;
+  std::string source_kind;  // SourceInfo::kind: "recording", "synthetic", "openni", ...
+  // The recorder may write .oni (OpenNI2's own recorder): an OpenNI2 device only.
+  bool can_record_oni = false;
   std::vector<std::string> source_notes;
   bool seekable = false;
   std::int64_t frame_count = -1;  // -1: live or unbounded
@@ -50,8 +54,11 @@ struct SessionStatus {
   std::uint64_t frames_replayed = 0;  // processed only to rebuild a state no cache entry held
   // The recorder (the counts are read when status() is called).
   bool recording = false;
-  std::string recording_folder;       // the current or the last recording
+  std::string recording_folder;       // the current or the last recording (a folder or FILE.oni)
+  bool recording_oni = false;         // recording_folder is an OpenNI2 .oni file
   double recording_seconds = 0;       // since it started
+  // Frames written; for .oni the frames shown while OpenNI2 recorded (it
+  // writes every frame the device streams, and does not say how many).
   std::int64_t recording_written = 0;
   std::int64_t recording_dropped = 0;  // the writer was behind: never waited for
 };
@@ -91,11 +98,15 @@ class TrackingSession {
   void showFrame(std::int64_t index);
   void prepareStateFor(std::int64_t index);
   void keepState(std::int64_t index);
-  bool prefetchNext();
+  Prefetcher& readAhead();
+  void stopReadAhead();
+  PlaybackParams readAheadPlayback() const;
+  void wakeUp();
+  void showLiveFrame();
   void advancePlayback();
-  std::optional<Clock::time_point> nextDue() const;
   void processAndPublish(const Frame& frame);
-  void startRecording(const std::filesystem::path& folder);
+  void startRecording(const std::filesystem::path& target);
+  void startOniRecording(const std::filesystem::path& file);
   void stopRecording();
   void recordShown(const Frame& frame);
   void reportError(const std::string& message);
@@ -115,10 +126,16 @@ class TrackingSession {
   bool playing_ = false;
   PipelineStateCache states_;         // recorded sources: the state before each frame, bounded
   std::uint64_t frames_replayed_ = 0;
-  std::optional<Frame> prefetched_;    // the next frame while playing, read ahead of its time
-  Clock::time_point last_due_{};
+  // The capture thread (the same Prefetcher the CLI reads through): for a
+  // recording while it plays (frames from the one after the frame on show,
+  // paced by their timestamps), for a live source all the time it is open
+  // (the camera is drained even while paused). Stopped before the tracking
+  // thread reads or seeks the source itself (steps, seeks, replays).
+  std::unique_ptr<Prefetcher> read_ahead_;
   std::deque<Clock::time_point> shown_times_;  // for tracking_fps
   std::int64_t last_recorded_ = -1;    // a frame shown again (re-processed) is not recorded twice
+  bool oni_recording_ = false;         // source_ (an OpenNI2 device) is recording to .oni
+  std::int64_t oni_frames_ = 0;
 
   // Shared with callers, under their mutexes.
   mutable std::mutex queue_mutex_;

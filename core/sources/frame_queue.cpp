@@ -34,6 +34,25 @@ std::optional<Frame> FrameQueue::pop() {
   return frame;
 }
 
+std::optional<Frame> FrameQueue::tryPop() {
+  std::lock_guard lock(mutex_);
+  if (frames_.empty()) return std::nullopt;
+  Frame frame = std::move(frames_.front());
+  frames_.pop_front();
+  changed_.notify_all();
+  return frame;
+}
+
+std::optional<Frame> FrameQueue::popFor(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] { return closed_ || !frames_.empty(); });
+  if (frames_.empty()) return std::nullopt;
+  Frame frame = std::move(frames_.front());
+  frames_.pop_front();
+  changed_.notify_all();
+  return frame;
+}
+
 void FrameQueue::close() {
   std::lock_guard lock(mutex_);
   closed_ = true;

@@ -1,6 +1,7 @@
 #pragma once
 // A bounded, thread-safe queue of frames between one producer and one
 // consumer. Either side can close it; pop() then drains what is left.
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -23,6 +24,10 @@ class FrameQueue {
   bool tryPush(Frame& frame);
   // The next frame; std::nullopt when closed and empty.
   std::optional<Frame> pop();
+  // The next frame if one is queued now; never waits.
+  std::optional<Frame> tryPop();
+  // Waits at most `timeout` for a frame.
+  std::optional<Frame> popFor(std::chrono::milliseconds timeout);
   void close();
   bool closed() const;
   std::size_t size() const;

@@ -1,13 +1,27 @@
 #include "core/sources/prefetcher.h"
 
-#include <chrono>
+#include <algorithm>
 
 namespace opensf {
+namespace {
 
-Prefetcher::Prefetcher(Source& source, PlaybackParams playback, std::size_t queue_size)
+// Falling further behind than this (a slow consumer, a debugger stop)
+// restarts the pacing clock instead of racing through frames to catch up.
+constexpr auto kMaxLag = std::chrono::milliseconds(250);
+// Gaps between timestamps outside (0, kMaxGap] seconds are not trusted for
+// pacing (a wrap to the first frame, a broken clock); 1/fps is used instead.
+constexpr double kMaxGap = 5.0;
+
+}  // namespace
+
+Prefetcher::Prefetcher(Source& source, PlaybackParams playback, std::size_t queue_size, ReadyCallback on_ready,
+                       std::optional<double> paced_after)
     : source_(source),
       queue_(queue_size, source.seekable() ? FrameQueue::WhenFull::Block : FrameQueue::WhenFull::DropOldest),
+      on_ready_(std::move(on_ready)),
       playback_(playback),
+      last_due_(paced_after ? std::optional(Clock::now()) : std::nullopt),
+      last_timestamp_(paced_after.value_or(0.0)),
       thread_([this] { run(); }) {}
 
 Prefetcher::~Prefetcher() { stop(); }
@@ -22,44 +36,69 @@ void Prefetcher::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
+// A new speed applies from the gap being waited for on; the pacing clock
+// keeps running, so a speed change does not make a frame jump.
 void Prefetcher::setPlayback(const PlaybackParams& playback) {
   {
     std::lock_guard lock(mutex_);
     playback_ = playback;
-    pace_start_.reset();  // a new speed or a resume starts a new time reference
   }
   playback_changed_.notify_all();
 }
 
+void Prefetcher::rethrowError() {
+  std::lock_guard lock(mutex_);
+  if (error_) std::rethrow_exception(error_);
+}
+
 std::optional<Frame> Prefetcher::next() {
   auto frame = queue_.pop();
-  if (!frame) {
-    std::lock_guard lock(mutex_);
-    if (error_) std::rethrow_exception(error_);
-  }
+  if (!frame) rethrowError();
+  return frame;
+}
+
+std::optional<Frame> Prefetcher::nextFor(std::chrono::milliseconds timeout) {
+  auto frame = queue_.popFor(timeout);
+  if (!frame && queue_.closed()) rethrowError();
+  return frame;
+}
+
+std::optional<Frame> Prefetcher::tryNext() {
+  auto frame = queue_.tryPop();
+  if (!frame && queue_.closed()) rethrowError();
   return frame;
 }
 
 void Prefetcher::waitWhilePaused() {
   std::unique_lock lock(mutex_);
-  playback_changed_.wait(lock, [&] { return stopping_ || !playback_.pause || !source_.seekable(); });
+  if (!playback_.pause || !source_.seekable()) return;
+  playback_changed_.wait(lock, [&] { return stopping_ || !playback_.pause; });
+  last_due_.reset();  // a resume shows the next frame at once
 }
 
+// Frame by frame: each frame is due one timestamp gap (over the speed) after
+// the one before it was due.
 void Prefetcher::pace(double timestamp) {
   std::unique_lock lock(mutex_);
-  const double speed = playback_.speed;
-  if (!source_.seekable() || speed <= 0) return;  // live, or as fast as possible
-  const auto now = std::chrono::steady_clock::now();
-  if (!pace_start_ || speed != pace_speed_ || timestamp < pace_timestamp_) {
-    pace_start_ = now;
-    pace_timestamp_ = timestamp;
-    pace_speed_ = speed;
+  const auto now = Clock::now();
+  const bool paced = source_.seekable() && playback_.speed > 0;  // not live, not as fast as possible
+  if (!paced || !last_due_) {
+    last_due_ = now;
+    last_timestamp_ = timestamp;
     return;
   }
-  const auto due = *pace_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                      std::chrono::duration<double>((timestamp - pace_timestamp_) / speed));
-  // Wakes early on stop or a playback change (then the reference is reset).
-  playback_changed_.wait_until(lock, due, [&] { return stopping_ || !pace_start_; });
+  double gap = timestamp - last_timestamp_;
+  if (gap <= 0 || gap > kMaxGap) gap = 1.0 / std::max(1.0, source_.info().fps);
+  Clock::time_point previous = *last_due_;
+  const auto dueAt = [&] {
+    return previous + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(gap / playback_.speed));
+  };
+  if (now - dueAt() > kMaxLag) previous = now - std::chrono::duration_cast<Clock::duration>(
+                                                    std::chrono::duration<double>(gap / playback_.speed));
+  // Wakes on stop or a playback change (a new speed moves the due time).
+  while (!stopping_ && playback_.speed > 0 && Clock::now() < dueAt()) playback_changed_.wait_until(lock, dueAt());
+  last_due_ = playback_.speed > 0 ? dueAt() : Clock::now();
+  last_timestamp_ = timestamp;
 }
 
 void Prefetcher::run() {
@@ -76,7 +115,6 @@ void Prefetcher::run() {
         {
           std::lock_guard lock(mutex_);
           repeat = playback_.repeat && !stopping_;
-          pace_start_.reset();
         }
         auto* recorded = dynamic_cast<RecordedSource*>(&source_);
         if (!repeat || !recorded || recorded->frameCount() <= 0) break;
@@ -86,12 +124,14 @@ void Prefetcher::run() {
       pace(frame.timestamp);
       if (!queue_.push(std::move(frame))) break;
       frame = Frame{};
+      if (on_ready_) on_ready_();
     }
   } catch (...) {
     std::lock_guard lock(mutex_);
     error_ = std::current_exception();
   }
   queue_.close();
+  if (on_ready_) on_ready_();
 }
 
 }  // namespace opensf

@@ -27,16 +27,17 @@ RecorderPanel::RecorderPanel() : Panel("Recorder", true) {
   parent_ = ((ec ? std::filesystem::path(".") : cwd) / "recordings").string();
 }
 
-std::filesystem::path RecorderPanel::newFolder(const SessionStatus& status) const {
+std::filesystem::path RecorderPanel::newTarget(const SessionStatus& status, const std::string& extension) const {
   const std::time_t now = std::time(nullptr);
   std::tm local{};
   localtime_r(&now, &local);
   char stamp[32];
   std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &local);
-  std::filesystem::path folder = std::filesystem::path(parent_) / (shortName(status.source_name) + "-" + stamp);
+  const std::string base = shortName(status.source_name) + "-" + stamp;
+  std::filesystem::path folder = std::filesystem::path(parent_) / (base + extension);
   // Two recordings within one second get their own folders.
   for (int n = 2; std::filesystem::exists(folder); ++n)
-    folder = std::filesystem::path(parent_) / (shortName(status.source_name) + "-" + stamp + "-" + std::to_string(n));
+    folder = std::filesystem::path(parent_) / (base + "-" + std::to_string(n) + extension);
   return folder;
 }
 
@@ -47,7 +48,7 @@ void RecorderPanel::toggle(UiContext& ctx) {
   } else if (ctx.status.source_name.empty()) {
     ctx.status_line.show("nothing to record: open a source first", true);
   } else {
-    const auto folder = newFolder(ctx.status);
+    const auto folder = newTarget(ctx.status, oni_ && ctx.status.can_record_oni ? ".oni" : "");
     ctx.session.post(command::StartRecording{folder});
     ctx.status_line.show("recording to " + folder.string());
   }
@@ -60,7 +61,19 @@ void RecorderPanel::drawContents(UiContext& ctx) {
   ImGui::InputText("folder", &parent_);
   ImGui::EndDisabled();
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Each recording is a new folder in here, named by source and time.");
+    ImGui::SetTooltip("Each recording is a new folder (or .oni file) in here, named by source and time.");
+  if (s.can_record_oni) {
+    ImGui::BeginDisabled(s.recording);
+    int target = oni_ ? 1 : 0;
+    const char* targets[] = {"recording folder", ".oni (OpenNI2)"};
+    ImGui::SetNextItemWidth(-90);
+    if (ImGui::Combo("target", &target, targets, IM_ARRAYSIZE(targets))) oni_ = target == 1;
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Folder: the project's format (depth PNGs, any source, plays back frame-exact).\n"
+                        ".oni: OpenNI2's own recorder on the device's streams; the preset goes beside it\n"
+                        "as FILE.oni.preset.json.");
+  }
   if (ImGui::Button(s.recording ? "Stop (R)" : "Record (R)")) toggle(ctx);
   ImGui::SameLine();
   if (s.recording) {
@@ -68,8 +81,12 @@ void RecorderPanel::drawContents(UiContext& ctx) {
     ImGui::SameLine();
   }
   if (s.recording || !s.recording_folder.empty()) {
-    ImGui::Text("%.1f s, %lld written, %lld dropped", s.recording_seconds, static_cast<long long>(s.recording_written),
-                static_cast<long long>(s.recording_dropped));
+    if (s.recording_oni)
+      ImGui::Text("%.1f s, %lld frames shown (OpenNI2 writes every streamed frame)", s.recording_seconds,
+                  static_cast<long long>(s.recording_written));
+    else
+      ImGui::Text("%.1f s, %lld written, %lld dropped", s.recording_seconds,
+                  static_cast<long long>(s.recording_written), static_cast<long long>(s.recording_dropped));
     ImGui::TextWrapped("%s", s.recording_folder.c_str());
     if (!s.recording && ImGui::SmallButton("Open the recording")) ctx.session.post(command::Open{s.recording_folder});
   } else {

@@ -3,7 +3,9 @@
 // folder (a new folder under a project recordings folder, named by source and
 // time), elapsed time, frames written and dropped. The session records on a
 // writer thread, so neither the UI nor tracking waits for the disk; the
-// parameters in use go into the recording's recording.json.
+// parameters in use go into the recording's recording.json. From an OpenNI2
+// device the target may instead be a .oni file, written by OpenNI2's own
+// recorder, with the preset beside it (FILE.oni.preset.json).
 #include <filesystem>
 #include <string>
 
@@ -21,9 +23,11 @@ class RecorderPanel final : public Panel {
   void drawContents(UiContext& ctx) override;
 
  private:
-  std::filesystem::path newFolder(const SessionStatus& status) const;
+  // A new folder (or, with `extension` ".oni", file) named by source and time.
+  std::filesystem::path newTarget(const SessionStatus& status, const std::string& extension) const;
 
   std::string parent_;  // the project's recordings folder
+  bool oni_ = false;    // target: .oni (offered for OpenNI2 devices only)
 };
 
 }  // namespace opensf::ui
