@@ -41,6 +41,7 @@ add_library(opensf_core STATIC
   fitting/skeleton_fitter.cpp
   eval/joint_scoring.cpp
   pipeline/pipeline.cpp
+  pipeline/pixel_explanation.cpp
   synthetic/body_model.cpp
   synthetic/motion_clip.cpp
   synthetic/depth_renderer.cpp

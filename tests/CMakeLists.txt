@@ -17,6 +17,7 @@ add_executable(opensf_tests
   test_tracker.cpp
   test_session.cpp
   test_session_state.cpp
+  test_pixel_explanation.cpp
   test_support.cpp
   test_synthetic.cpp
   test_fitting.cpp

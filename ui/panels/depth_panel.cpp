@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/pipeline/pixel_explanation.h"
 #include "ui/panels/skeleton_overlay.h"
 
 namespace opensf::ui {
@@ -109,14 +110,7 @@ void DepthPanel::drawHoverInfo(const FrameResult& result, ImVec2 image_min, ImVe
                            result.depth.cols - 1);
   const int v = std::clamp(static_cast<int>((mouse.y - image_min.y) / image_size.y * result.depth.rows), 0,
                            result.depth.rows - 1);
-  const std::uint16_t mm = result.depth(v, u);
-  if (mm == 0) {
-    ImGui::Text("(u,v) = (%d, %d)  no reading", u, v);
-    return;
-  }
-  const Eigen::Vector3f p = result.intrinsics.backProject(static_cast<float>(u), static_cast<float>(v), mm / 1000.0f);
-  ImGui::Text("(u,v) = (%d, %d)  %u mm  X,Y,Z = (%.3f, %.3f, %.3f) m", u, v, static_cast<unsigned>(mm), p.x(), p.y(),
-              p.z());
+  ImGui::TextUnformatted(explainDepthPixel(result, cv::Point(u, v)).text.c_str());
 }
 
 }  // namespace opensf::ui

@@ -5,19 +5,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/pipeline/pixel_explanation.h"
+
 namespace opensf::ui {
-namespace {
-
-// The iso-patch label of working pixel (x, y): the patches live on their own
-// (resized) grid, sampled nearest-neighbour from the working grid.
-int patchAt(const FeatureSet& f, const GeodesicMap& m, int x, int y) {
-  if (f.patches.empty() || m.width <= 0 || m.height <= 0) return -1;
-  const int px = std::min(f.patches.cols - 1, x * f.patches.cols / m.width);
-  const int py = std::min(f.patches.rows - 1, y * f.patches.rows / m.height);
-  return f.patches(py, px);
-}
-
-}  // namespace
 
 void GeodesicPanel::drawContents(UiContext& ctx) {
   if (ImGui::Checkbox("iso-patches", &show_patches_)) dirty_ = true;
@@ -41,15 +31,7 @@ void GeodesicPanel::drawContents(UiContext& ctx) {
   view_.draw(ImGui::GetTextLineHeightWithSpacing());
   drawOverlay(*ctx.result);
   if (const auto p = view_.hovered()) {
-    const float d = m.distanceAt(p->x, p->y);
-    const bool island = !m.islands.empty() && m.islands(p->y, p->x) != 0;
-    const int patch = patchAt(ctx.result->features, m, p->x, p->y);
-    if (d < 0)
-      ImGui::Text("working (%d, %d) = input (%d, %d): not on the body or not reached%s", p->x, p->y, p->x * m.step,
-                  p->y * m.step, island ? " (island)" : "");
-    else
-      ImGui::Text("working (%d, %d) = input (%d, %d): geodesic %.3f m, patch %d%s", p->x, p->y, p->x * m.step,
-                  p->y * m.step, d, patch, island ? ", island (bridged)" : "");
+    ImGui::TextUnformatted(explainGeodesicPixel(*ctx.result, *p).text.c_str());
   } else {
     ImGui::TextDisabled("%dx%d working grid (step %d), max %.2f m, %d body px, %d reached, %d on islands, %d patches",
                         m.width, m.height, m.step, m.max_distance, m.body_pixels, m.reached_pixels, m.island_pixels,
@@ -83,10 +65,10 @@ void GeodesicPanel::rebuild(const FrameResult& r) {
   if (show_patches_)
     for (int y = 0; y < m.height; ++y)
       for (int x = 0; x < m.width; ++x) {
-        const int here = patchAt(r.features, m, x, y);
+        const int here = isoPatchAt(r.features, m, x, y);
         if (here < 0) continue;
-        const bool edge = (x > 0 && patchAt(r.features, m, x - 1, y) != here) ||
-                          (y > 0 && patchAt(r.features, m, x, y - 1) != here);
+        const bool edge = (x > 0 && isoPatchAt(r.features, m, x - 1, y) != here) ||
+                          (y > 0 && isoPatchAt(r.features, m, x, y - 1) != here);
         if (edge) image(y, x) = {255, 255, 255, 255};
       }
   view_.upload(image);
