@@ -8,6 +8,7 @@
 
 #include "core/pipeline/frame_result.h"
 #include "core/session/tracking_session.h"
+#include "ui/panels/image_view.h"
 
 namespace opensf::ui {
 
@@ -34,6 +35,7 @@ struct UiContext {
   SessionStatus status;
   std::filesystem::path shader_dir;
   StatusLine& status_line;
+  FrameImages& images;        // per-result images the panels share
   double ui_frame_ms = 0;     // mean UI frame time over the last second
   bool reset_layout = false;  // place every window at its default this frame
 };

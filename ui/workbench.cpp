@@ -1,5 +1,6 @@
 #include "ui/workbench.h"
 
+#include <chrono>
 #include <cstring>
 
 #define GLFW_INCLUDE_NONE
@@ -107,13 +108,21 @@ void Workbench::showAllPanels() {
 }
 
 void Workbench::drawFrame(double ui_frame_ms) {
-  UiContext ctx{session_, session_.latestResult(), session_.status(), shader_dir_, status_line_, ui_frame_ms,
-                reset_layout_};
+  UiContext ctx{session_,     session_.latestResult(), session_.status(), shader_dir_, status_line_,
+                frame_images_, ui_frame_ms,            reset_layout_};
   reset_layout_ = false;
   noteNewErrors(ctx.status);
   handleKeys(ctx);
   drawMainMenu(ctx);
-  for (auto& p : panels_) p->draw(ctx);
+  if (panel_ms_.empty())
+    for (const auto& p : panels_) panel_ms_.push_back({p->title(), {}});
+  for (std::size_t i = 0; i < panels_.size(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    panels_[i]->draw(ctx);
+    std::vector<double>& ms = panel_ms_[i].second;
+    if (ms.size() >= 100000) ms.clear();  // a long interactive run: only --measure-frames reads them
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
   drawStatusBar(ctx);
 }
 

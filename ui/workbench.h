@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/session/tracking_session.h"
@@ -41,6 +42,9 @@ class Workbench {
   StatusLine& statusLine() { return status_line_; }
   // The titles of the top-level windows drawn in the last frame.
   static std::vector<std::string> drawnWindowTitles();
+  // CPU milliseconds each panel took to build, one entry per frame drawn
+  // (for --measure-frames; the GPU's share shows in the swap).
+  const std::vector<std::pair<std::string, std::vector<double>>>& panelTimes() const { return panel_ms_; }
 
  private:
   struct KeyPress {
@@ -64,7 +68,9 @@ class Workbench {
   View3DPanel* view3d_ = nullptr;
   RecorderPanel* recorder_ = nullptr;
   StatusLine status_line_;
+  FrameImages frame_images_;
   std::vector<KeyPress> keys_;
+  std::vector<std::pair<std::string, std::vector<double>>> panel_ms_;  // by panel, as panels_
   std::uint64_t errors_seen_ = 0;
   bool reset_layout_ = false;
   bool quit_requested_ = false;

@@ -133,7 +133,26 @@ class FrameTimer {
   std::vector<double> recent_;
 };
 
-void printMeasurement(std::vector<double> ms, int width, int height) {
+// One UI frame's time, split where the work is: building the windows (ImGui
+// and the panels' CPU images and texture uploads), submitting the draw
+// lists, and the swap (where a software renderer finishes rasterising).
+struct FrameSplit {
+  double total = 0, build = 0, render = 0, swap = 0;
+};
+
+double medianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void printMeasurement(const std::vector<FrameSplit>& frames, int width, int height, const ui::Workbench& workbench) {
+  std::vector<double> ms, build, render, swap;
+  for (const FrameSplit& f : frames) {
+    ms.push_back(f.total);
+    build.push_back(f.build);
+    render.push_back(f.render);
+    swap.push_back(f.swap);
+  }
   std::sort(ms.begin(), ms.end());
   const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
   const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -141,6 +160,18 @@ void printMeasurement(std::vector<double> ms, int width, int height) {
               "p95 %.2f ms, max %.2f ms (OpenGL renderer: %s)\n",
               ms.size(), width, height, mean, ms[ms.size() / 2], ms[ms.size() * 95 / 100], ms.back(),
               renderer != nullptr ? renderer : "unknown");
+  std::printf("median split: build %.2f ms (windows, panel images, uploads), render %.2f ms (draw lists), "
+              "swap %.2f ms (rasterising, present)\n",
+              medianOf(build), medianOf(render), medianOf(swap));
+  std::printf("panels' CPU build, mean / max ms:");
+  for (const auto& [title, all] : workbench.panelTimes()) {
+    if (all.size() < frames.size()) continue;
+    const std::vector<double> last(all.end() - static_cast<std::ptrdiff_t>(frames.size()), all.end());
+    const double sum = std::accumulate(last.begin(), last.end(), 0.0);
+    std::printf("  %s %.2f / %.1f", title.c_str(), sum / static_cast<double>(last.size()),
+                *std::max_element(last.begin(), last.end()));
+  }
+  std::printf("\n");
 }
 
 int runWorkbench(const Options& options) {
@@ -178,17 +209,27 @@ int runWorkbench(const Options& options) {
   ScreenshotRequest screenshots;
   StateFile state(options.state_file);
   FrameTimer timer;
-  std::vector<double> measured;
+  std::vector<FrameSplit> measured;
   int frame = 0;
   int exit_code = 0;
   while (!window.shouldClose() && !workbench.quitRequested()) {
     const auto start = std::chrono::steady_clock::now();
+    const auto since = [](std::chrono::steady_clock::time_point t) {
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    };
     window.beginFrame();
     workbench.drawFrame(timer.meanMs());
+    FrameSplit split;
+    split.build = since(start);
+    const auto render_start = std::chrono::steady_clock::now();
     window.render();
+    split.render = since(render_start);
     if (auto file = screenshots.take()) ui::saveWindowScreenshot(*file, window.framebufferWidth(), window.framebufferHeight());
+    const auto swap_start = std::chrono::steady_clock::now();
     window.swap();
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    split.swap = since(swap_start);
+    const double ms = since(start);
+    split.total = ms;
     timer.add(ms);
     state.update(session.status());
     ++frame;
@@ -203,9 +244,9 @@ int runWorkbench(const Options& options) {
       if (script->quitRequested()) break;
     }
     if (measuring) {
-      if (frame > 20) measured.push_back(ms);  // the first frames build fonts and layout
+      if (frame > 20) measured.push_back(split);  // the first frames build fonts and layout
       if (static_cast<int>(measured.size()) >= options.measure_frames) {
-        printMeasurement(measured, width, height);
+        printMeasurement(measured, width, height, workbench);
         break;
       }
     } else if (ms < kIdleFrameSeconds * 1000.0) {

@@ -30,9 +30,7 @@ void FeaturesPanel::drawContents(UiContext& ctx) {
     return;
   }
   if (ctx.result != shown_) {
-    float near_m = 0, far_m = 0;
-    depthRange(ctx.result->depth, near_m, far_m);
-    cv::Mat4b image = greyDepth(ctx.result->depth, near_m, far_m);
+    cv::Mat4b image = ctx.images.greyDepthOf(ctx.result).clone();
     tint(image, ctx.result->segment.user_mask, {60, 120, 200}, 0.35f);
     view_.upload(image);
     remember(*ctx.result);

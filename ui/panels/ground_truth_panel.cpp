@@ -18,9 +18,7 @@ void GroundTruthPanel::drawContents(UiContext& ctx) {
     return;
   }
   if (ctx.result != shown_) {
-    float near_m = 0, far_m = 0;
-    depthRange(r.depth, near_m, far_m);
-    view_.upload(greyDepth(r.depth, near_m, far_m));
+    view_.upload(ctx.images.greyDepthOf(ctx.result));
     shown_ = ctx.result;
   }
   view_.draw(std::min(ImGui::GetContentRegionAvail().y * 0.5f,

@@ -36,21 +36,21 @@ ImDrawList* ImageView::beginOverlay() const {
 
 void ImageView::endOverlay() const { ImGui::GetWindowDrawList()->PopClipRect(); }
 
+// Integer arithmetic in plain loops the compiler vectorises: these run on
+// every new frame for several panels, on the UI thread.
 cv::Mat4b greyDepth(const cv::Mat1w& depth_mm, float near_m, float far_m) {
   cv::Mat4b out(depth_mm.size());
-  const float near_mm = near_m * 1000.0f;
-  const float span = std::max(1.0f, far_m * 1000.0f - near_mm);
+  const int near_mm = static_cast<int>(near_m * 1000.0f);
+  const int span = std::max(1, static_cast<int>(far_m * 1000.0f) - near_mm);
+  const std::int64_t scale = (std::int64_t{170} << 16) / span;  // grey 220 (near) down to 50 (far)
   for (int v = 0; v < depth_mm.rows; ++v) {
     const auto* d = depth_mm.ptr<std::uint16_t>(v);
-    auto* o = out.ptr<cv::Vec4b>(v);
+    auto* o = out.ptr<std::uint8_t>(v);
     for (int u = 0; u < depth_mm.cols; ++u) {
-      if (d[u] == 0) {
-        o[u] = {0, 0, 0, 255};
-        continue;
-      }
-      const float t = std::clamp((static_cast<float>(d[u]) - near_mm) / span, 0.0f, 1.0f);
-      const auto g = static_cast<std::uint8_t>(220.0f - 170.0f * t);
-      o[u] = {g, g, g, 255};
+      const int t = std::clamp(static_cast<int>(d[u]) - near_mm, 0, span);
+      const auto g = static_cast<std::uint8_t>(d[u] == 0 ? 0 : 220 - static_cast<int>((t * scale) >> 16));
+      o[4 * u] = o[4 * u + 1] = o[4 * u + 2] = g;
+      o[4 * u + 3] = 255;
     }
   }
   return out;
@@ -59,25 +59,60 @@ cv::Mat4b greyDepth(const cv::Mat1w& depth_mm, float near_m, float far_m) {
 void depthRange(const cv::Mat1w& depth_mm, float& near_m, float& far_m) {
   near_m = 0.5f;
   far_m = 4.0f;
-  if (depth_mm.empty()) return;
-  double lo = 0, hi = 0;
-  cv::minMaxLoc(depth_mm, &lo, &hi, nullptr, nullptr, depth_mm > 0);
+  int lo = 65536, hi = 0;
+  for (int v = 0; v < depth_mm.rows; ++v) {
+    const auto* d = depth_mm.ptr<std::uint16_t>(v);
+    for (int u = 0; u < depth_mm.cols; ++u) {
+      const int x = d[u];
+      hi = std::max(hi, x);
+      lo = std::min(lo, x == 0 ? 65536 : x);
+    }
+  }
   if (hi <= 0) return;
-  near_m = static_cast<float>(lo / 1000.0);
-  far_m = static_cast<float>(std::max(lo + 10.0, hi) / 1000.0);
+  near_m = static_cast<float>(lo) / 1000.0f;
+  far_m = static_cast<float>(std::max(lo + 10, hi)) / 1000.0f;
 }
 
 void tint(cv::Mat4b& image, const cv::Mat1b& mask, cv::Vec3b color, float amount) {
   if (mask.empty() || mask.size() != image.size()) return;
+  const int a = std::clamp(static_cast<int>(amount * 256.0f + 0.5f), 0, 256);
+  const int mixed[3] = {color[0] * a, color[1] * a, color[2] * a};
   for (int v = 0; v < image.rows; ++v) {
     const auto* m = mask.ptr<std::uint8_t>(v);
-    auto* o = image.ptr<cv::Vec4b>(v);
+    auto* o = image.ptr<std::uint8_t>(v);
     for (int u = 0; u < image.cols; ++u) {
       if (m[u] == 0) continue;
-      for (int c = 0; c < 3; ++c)
-        o[u][c] = static_cast<std::uint8_t>(o[u][c] * (1.0f - amount) + color[c] * amount);
+      for (int c = 0; c < 3; ++c) o[4 * u + c] = static_cast<std::uint8_t>((o[4 * u + c] * (256 - a) + mixed[c]) >> 8);
     }
   }
+}
+
+void tintByLabel(cv::Mat4b& image, const cv::Mat1b& labels, const std::array<bool, 256>& which, float amount) {
+  if (labels.empty() || labels.size() != image.size()) return;
+  const int a = std::clamp(static_cast<int>(amount * 256.0f + 0.5f), 0, 256);
+  std::array<std::array<int, 3>, 256> mixed{};
+  for (int id = 0; id < 256; ++id) {
+    const cv::Vec3b c = idColor(id);
+    mixed[id] = {c[0] * a, c[1] * a, c[2] * a};
+  }
+  for (int v = 0; v < image.rows; ++v) {
+    const auto* l = labels.ptr<std::uint8_t>(v);
+    auto* o = image.ptr<std::uint8_t>(v);
+    for (int u = 0; u < image.cols; ++u) {
+      if (!which[l[u]]) continue;
+      for (int c = 0; c < 3; ++c) o[4 * u + c] = static_cast<std::uint8_t>((o[4 * u + c] * (256 - a) + mixed[l[u]][c]) >> 8);
+    }
+  }
+}
+
+const cv::Mat4b& FrameImages::greyDepthOf(const std::shared_ptr<const FrameResult>& result) {
+  if (result != grey_of_) {
+    float near_m = 0, far_m = 0;
+    depthRange(result->depth, near_m, far_m);
+    grey_ = greyDepth(result->depth, near_m, far_m);
+    grey_of_ = result;
+  }
+  return grey_;
 }
 
 cv::Vec3b idColor(int id) {

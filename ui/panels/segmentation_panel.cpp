@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/pipeline/pixel_explanation.h"
+
 namespace opensf::ui {
 namespace {
 
@@ -52,7 +54,7 @@ void SegmentationPanel::drawContents(UiContext& ctx) {
   const double threshold = ctx.session.params().segmentation.threshold;
   if (ctx.result != shown_ || dirty_ || threshold != threshold_m_) {
     threshold_m_ = threshold;
-    rebuild(*ctx.result);
+    rebuild(ctx.result, ctx.images);
     shown_ = ctx.result;
     dirty_ = false;
   }
@@ -66,23 +68,30 @@ void SegmentationPanel::drawContents(UiContext& ctx) {
                         s.contours.size(), s.users.size(), s.user_id, s.user_pixels);
 }
 
-void SegmentationPanel::rebuild(const FrameResult& r) {
-  float near_m = 0, far_m = 0;
-  depthRange(r.depth, near_m, far_m);
+void SegmentationPanel::rebuild(const std::shared_ptr<const FrameResult>& result, FrameImages& images) {
+  const FrameResult& r = *result;
   const UserSegment& s = r.segment;
+  std::array<bool, 256> other_users{};
+  std::array<bool, 256> every_user{};
+  for (const UserInfo& user : s.users) {
+    other_users[static_cast<std::uint8_t>(user.id)] = user.id != s.user_id;
+    every_user[static_cast<std::uint8_t>(user.id)] = true;
+  }
   cv::Mat4b image;
   switch (layer_) {
     case Layer::Overview:
-      image = greyDepth(r.depth, near_m, far_m);
+      images.greyDepthOf(result).copyTo(image);
       tint(image, s.foreground, kForeground, 0.45f);
-      for (const UserInfo& user : s.users)
-        if (user.id != s.user_id) tint(image, cv::Mat1b(s.user_map == user.id), idColor(user.id), 0.6f);
+      tintByLabel(image, s.user_map, other_users, 0.6f);
       tint(image, s.user_mask, kTracked, 0.6f);
       break;
-    case Layer::Background:
+    case Layer::Background: {
+      float near_m = 0, far_m = 0;
+      depthRange(r.depth, near_m, far_m);
       image = r.background.empty() ? cv::Mat4b(r.depth.size(), cv::Vec4b(0, 0, 0, 255))
                                    : greyDepth(r.background, near_m, far_m);
       break;
+    }
     case Layer::Threshold:
       image = cv::Mat4b(r.depth.size(), cv::Vec4b(20, 20, 24, 255));
       tint(image, thresholdAgainst(r.depth, r.background, threshold_m_), kRemoved, 1.0f);
@@ -90,7 +99,7 @@ void SegmentationPanel::rebuild(const FrameResult& r) {
       break;
     case Layer::UserMap:
       image = cv::Mat4b(r.depth.size(), cv::Vec4b(20, 20, 24, 255));
-      for (const UserInfo& user : s.users) tint(image, cv::Mat1b(s.user_map == user.id), idColor(user.id), 1.0f);
+      tintByLabel(image, s.user_map, every_user, 1.0f);
       break;
   }
   view_.upload(image);
@@ -124,38 +133,12 @@ void SegmentationPanel::drawOverlay(const FrameResult& r) const {
   view_.endOverlay();
 }
 
-// The segmenter's decisions for one pixel, in its order.
+// The segmenter's decisions for one pixel (core/pipeline/pixel_explanation).
 void SegmentationPanel::explainPixel(const FrameResult& r, cv::Point p) const {
-  const UserSegment& s = r.segment;
-  const int d = r.depth(p);
-  const int b = r.background.empty() ? -1 : r.background(p);
-  const int user = s.user_map.empty() ? 0 : s.user_map(p);
-  const bool in_user = !s.user_mask.empty() && s.user_mask(p) != 0;
-  const bool fore = !s.foreground.empty() && s.foreground(p) != 0;
-  std::string why;
-  if (d == 0) {
-    why = "out: no reading";
-  } else if (in_user) {
-    why = "in: the tracked user (" + std::to_string(user) + ")" + (fore ? "" : ", a hole inside the contour, filled");
-  } else if (b < 0) {
-    why = fore ? "foreground without a background model (method none), not a person-sized contour"
-               : "out: floor, far range or a depth edge (background method none)";
-  } else if (b == 0 && !fore) {
-    why = "background has no reading here (never masks), but erosion/median removed it";
-  } else if (b == 0) {
-    why = "foreground: the background has no reading here";
-  } else if (std::abs(d - b) <= thresholdMm(threshold_m_)) {
-    why = "out: |depth - background| = " + std::to_string(std::abs(d - b)) + " mm <= threshold " +
-          std::to_string(thresholdMm(threshold_m_)) + " mm";
-  } else if (!fore) {
-    why = "out: |depth - background| = " + std::to_string(std::abs(d - b)) + " mm > threshold, removed by erosion/median";
-  } else if (user != 0) {
-    why = "out: user " + std::to_string(user) + ", not the tracked user (" + std::to_string(s.user_id) + ")";
-  } else {
-    why = "out: foreground, but not in a person-sized contour";
-  }
-  ImGui::Text("(%d, %d)  depth %d mm  background %s", p.x, p.y, d, b < 0 ? "none" : (std::to_string(b) + " mm").c_str());
-  ImGui::TextUnformatted(why.c_str());
+  const SegmentationPixelInfo info = explainSegmentationPixel(r, p, threshold_m_);
+  ImGui::Text("(%d, %d)  depth %d mm  background %s", p.x, p.y, info.depth_mm,
+              info.background_mm < 0 ? "none" : (std::to_string(info.background_mm) + " mm").c_str());
+  ImGui::TextUnformatted(info.text.c_str());
 }
 
 }  // namespace opensf::ui

@@ -19,7 +19,7 @@ class SegmentationPanel final : public Panel {
 
  private:
   enum class Layer { Overview, Background, Threshold, UserMap };
-  void rebuild(const FrameResult& result);
+  void rebuild(const std::shared_ptr<const FrameResult>& result, FrameImages& images);
   void drawOverlay(const FrameResult& result) const;
   void explainPixel(const FrameResult& result, cv::Point p) const;
 

@@ -69,12 +69,21 @@ void View3DPanel::drawContents(UiContext& ctx) {
   ImGui::SameLine();
   ImGui::TextDisabled("drag: orbit | right drag: pan | wheel: zoom");
 
-  if (ctx.result && ctx.result != shown_) updateCloud(ctx.result);
-  if (reset_requested_) fitView();
-
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const int width = std::max(16, static_cast<int>(avail.x));
   const int height = std::max(16, static_cast<int>(avail.y));
+  // Decimated to what the view can show: about one point per 1.6 screen
+  // pixels across the frame's width. A software renderer pays per point (77k
+  // points at step 2 took 10-20 ms a frame under llvmpipe in the default
+  // layout; step 4 there).
+  const int step = ctx.result ? std::clamp(static_cast<int>(std::ceil(ctx.result->depth.cols / (0.6 * width))), 1, 8)
+                              : pixel_step_;
+  if (ctx.result && (ctx.result != shown_ || step != pixel_step_)) {
+    pixel_step_ = step;
+    updateCloud(ctx.result);
+  }
+  if (reset_requested_) fitView();
+
   // Software GL makes every redraw count: only when something changed.
   if (dirty_ || width != target_.width() || height != target_.height()) render(width, height);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -198,6 +207,7 @@ void View3DPanel::handleMouse(ImVec2 size) {
 }
 
 void View3DPanel::render(int width, int height) {
+  dirty_ = false;  // redrawn only when the cloud, the camera or the size changes
   target_.resize(width, height, true);
   target_.bind();
   glClearColor(0.08f, 0.08f, 0.1f, 1.0f);

@@ -60,7 +60,7 @@ class View3DPanel final : public Panel {
   OrbitCamera camera_;
   bool reset_requested_ = false;
   bool dirty_ = true;  // the framebuffer is out of date
-  int pixel_step_ = 2;
+  int pixel_step_ = 2;  // every n-th depth pixel in each direction, from the view's width
   float point_size_ = 2.0f;
 };
 
