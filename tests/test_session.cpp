@@ -198,6 +198,8 @@ TEST(Script, ABadLineNamesItsNumber) {
   EXPECT_THROW(parseScript("set nope.x=1", "t"), Error);
   EXPECT_THROW(parseScript("set segmentation.threshold=99", "t"), Error);
   EXPECT_THROW(parseScript("step many", "t"), Error);
+  EXPECT_THROW(parseScript("layout sideways", "t"), Error);
+  EXPECT_EQ(parseScript("layout reset", "t").at(0).kind, ScriptStep::Kind::ResetLayout);
 }
 
 class NoHost : public ScriptHost {

@@ -107,6 +107,12 @@ void Workbench::showAllPanels() {
   for (auto& p : panels_) p->visible() = true;
 }
 
+void Workbench::resetLayout() {
+  for (auto& p : panels_) p->visible() = p->visibleByDefault();
+  reset_layout_ = true;
+  ImGui::MarkIniSettingsDirty();
+}
+
 void Workbench::drawFrame(double ui_frame_ms) {
   UiContext ctx{session_,     session_.latestResult(), session_.status(), shader_dir_, status_line_,
                 frame_images_, ui_frame_ms,            reset_layout_};
@@ -153,11 +159,7 @@ void Workbench::drawMainMenu(UiContext& ctx) {
       if (ImGui::MenuItem(p->title().c_str(), nullptr, &p->visible())) ImGui::MarkIniSettingsDirty();
     ImGui::Separator();
     if (ImGui::MenuItem("Reset 3D view", "F")) view3d_->resetView();
-    if (ImGui::MenuItem("Reset layout")) {
-      for (auto& p : panels_) p->visible() = p->visibleByDefault();
-      reset_layout_ = true;
-      ImGui::MarkIniSettingsDirty();
-    }
+    if (ImGui::MenuItem("Reset layout")) resetLayout();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {

@@ -39,6 +39,9 @@ class Workbench {
 
   bool quitRequested() const { return quit_requested_; }
   void showAllPanels();
+  // The View menu's "Reset layout": every window at its default place and
+  // size, shown or hidden as by default (applied at the next frame).
+  void resetLayout();
   StatusLine& statusLine() { return status_line_; }
   // The titles of the top-level windows drawn in the last frame.
   static std::vector<std::string> drawnWindowTitles();

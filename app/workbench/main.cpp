@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -109,6 +110,8 @@ class StateFile {
 class ScreenshotRequest final : public ScriptHost {
  public:
   void requestScreenshot(const std::filesystem::path& file) override { file_ = file; }
+  void requestLayoutReset() override { layout_reset_ = true; }
+  bool takeLayoutReset() { return std::exchange(layout_reset_, false); }
   std::optional<std::filesystem::path> take() {
     auto file = std::move(file_);
     file_.reset();
@@ -117,6 +120,7 @@ class ScreenshotRequest final : public ScriptHost {
 
  private:
   std::optional<std::filesystem::path> file_;
+  bool layout_reset_ = false;
 };
 
 class FrameTimer {
@@ -217,6 +221,7 @@ int runWorkbench(const Options& options) {
     const auto since = [](std::chrono::steady_clock::time_point t) {
       return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
     };
+    if (screenshots.takeLayoutReset()) workbench.resetLayout();
     window.beginFrame();
     workbench.drawFrame(timer.meanMs());
     FrameSplit split;

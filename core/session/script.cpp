@@ -138,6 +138,9 @@ ScriptStep parseLine(const std::string& line) {
     requireArgument(verb, rest, "a PNG file");
     step.kind = ScriptStep::Kind::Screenshot;
     step.text = rest;
+  } else if (verb == "layout") {
+    if (rest != "reset") throw Error("'layout' takes reset, got '" + rest + "'");
+    step.kind = ScriptStep::Kind::ResetLayout;
   } else if (verb == "expect") {
     const auto [what, arg] = splitVerb(rest);
     if (what == "frame") {
@@ -162,7 +165,7 @@ ScriptStep parseLine(const std::string& line) {
   } else {
     throw Error("unknown command '" + verb +
                 "' (expected open, play, pause, step, seek, first, last, speed, repeat, set, preset, record, wait, "
-                "screenshot, expect, quit)");
+                "screenshot, layout, expect, quit)");
   }
   return step;
 }
@@ -232,6 +235,10 @@ void ScriptRunner::execute(const ScriptStep& step, TrackingSession& session, Scr
       break;
     case Kind::WaitTime:
       wait_until_ = std::chrono::steady_clock::now() + std::chrono::milliseconds(step.number);
+      break;
+    case Kind::ResetLayout:
+      host.requestLayoutReset();
+      frames_to_wait_ = 1;  // applied when the next frame is drawn
       break;
     case Kind::Screenshot:
       host.requestScreenshot(step.text);

@@ -15,6 +15,7 @@
 //   record stop            (an open after it sees every frame written)
 //   wait N | wait Nms      N UI frames / N milliseconds
 //   screenshot FILE        save the window as PNG
+//   layout reset           every window back to its default place, size and visibility
 //   expect frame I         fail unless frame I is on show
 //   expect param KEY VALUE fail unless the parameter has that value
 //   expect error TEXT      fail unless the latest error contains TEXT
@@ -34,7 +35,9 @@ namespace opensf {
 class TrackingSession;
 
 struct ScriptStep {
-  enum class Kind { Command, WaitFrames, WaitTime, Screenshot, ExpectFrame, ExpectParam, ExpectError, Quit };
+  enum class Kind {
+    Command, WaitFrames, WaitTime, Screenshot, ResetLayout, ExpectFrame, ExpectParam, ExpectError, Quit
+  };
   Kind kind = Kind::Command;
   int line = 0;  // 1-based, for messages
   SessionCommand command;             // Command
@@ -52,6 +55,8 @@ class ScriptHost {
  public:
   virtual ~ScriptHost() = default;
   virtual void requestScreenshot(const std::filesystem::path& file) = 0;
+  // The View menu's "Reset layout" (hosts without windows ignore it).
+  virtual void requestLayoutReset() {}
 };
 
 // Runs a parsed script, one update() per UI frame. It never blocks: a line
