@@ -319,8 +319,15 @@ void TrackingSession::showFrame(std::int64_t index) {
   processAndPublish(frame);
 }
 
+bool TrackingSession::commandWaiting() const {
+  std::lock_guard lock(queue_mutex_);
+  return stopping_ || !queue_.empty();
+}
+
 // A live source's newest frame: the queued ones are older than what the
-// camera sees now. Waits (bounded) when none has arrived yet.
+// camera sees now. Waits when none has arrived yet: at most kLiveFrameWait,
+// and not past a new command (a stalled camera never holds up an open of
+// another source, or the session's end).
 void TrackingSession::showLiveFrame() {
   Prefetcher& camera = readAhead();
   std::optional<Frame> frame = camera.tryNext();
@@ -329,15 +336,18 @@ void TrackingSession::showLiveFrame() {
     if (!newer) break;
     frame = std::move(newer);
   }
-  if (!frame) frame = camera.nextFor(kLiveFrameWait);
+  const auto give_up = Clock::now() + kLiveFrameWait;
+  while (!frame && Clock::now() < give_up && !commandWaiting()) {
+    frame = camera.nextFor(std::chrono::milliseconds(20));  // rethrows the camera's error once it ended
+    if (!frame && camera.finished()) break;
+  }
   if (frame) {
     processAndPublish(*frame);
   } else if (camera.finished()) {
     setPlaying(false);
     note(source_->info().name + " has no more frames");
   } else {
-    note("no frame from " + source_->info().name + " within " +
-         std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kLiveFrameWait).count()) + " s");
+    note("no frame from " + source_->info().name + " yet");
   }
 }
 

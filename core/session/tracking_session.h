@@ -103,6 +103,7 @@ class TrackingSession {
   PlaybackParams readAheadPlayback() const;
   void wakeUp();
   void showLiveFrame();
+  bool commandWaiting() const;
   void advancePlayback();
   void processAndPublish(const Frame& frame);
   void startRecording(const std::filesystem::path& target);
