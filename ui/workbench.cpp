@@ -1,5 +1,6 @@
 #include "ui/workbench.h"
 
+#include <chrono>
 #include <cstring>
 
 #define GLFW_INCLUDE_NONE
@@ -106,14 +107,28 @@ void Workbench::showAllPanels() {
   for (auto& p : panels_) p->visible() = true;
 }
 
+void Workbench::resetLayout() {
+  for (auto& p : panels_) p->visible() = p->visibleByDefault();
+  reset_layout_ = true;
+  ImGui::MarkIniSettingsDirty();
+}
+
 void Workbench::drawFrame(double ui_frame_ms) {
-  UiContext ctx{session_, session_.latestResult(), session_.status(), shader_dir_, status_line_, ui_frame_ms,
-                reset_layout_};
+  UiContext ctx{session_,     session_.latestResult(), session_.status(), shader_dir_, status_line_,
+                frame_images_, ui_frame_ms,            reset_layout_};
   reset_layout_ = false;
   noteNewErrors(ctx.status);
   handleKeys(ctx);
   drawMainMenu(ctx);
-  for (auto& p : panels_) p->draw(ctx);
+  if (panel_ms_.empty())
+    for (const auto& p : panels_) panel_ms_.push_back({p->title(), {}});
+  for (std::size_t i = 0; i < panels_.size(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    panels_[i]->draw(ctx);
+    std::vector<double>& ms = panel_ms_[i].second;
+    if (ms.size() >= 100000) ms.clear();  // a long interactive run: only --measure-frames reads them
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
   drawStatusBar(ctx);
 }
 
@@ -144,11 +159,7 @@ void Workbench::drawMainMenu(UiContext& ctx) {
       if (ImGui::MenuItem(p->title().c_str(), nullptr, &p->visible())) ImGui::MarkIniSettingsDirty();
     ImGui::Separator();
     if (ImGui::MenuItem("Reset 3D view", "F")) view3d_->resetView();
-    if (ImGui::MenuItem("Reset layout")) {
-      for (auto& p : panels_) p->visible() = p->visibleByDefault();
-      reset_layout_ = true;
-      ImGui::MarkIniSettingsDirty();
-    }
+    if (ImGui::MenuItem("Reset layout")) resetLayout();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
