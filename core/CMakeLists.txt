@@ -29,6 +29,7 @@ add_library(opensf_core STATIC
   sources/source_factory.cpp
   sources/live_source.cpp
   segmentation/background_model.cpp
+  segmentation/contours.cpp
   segmentation/segmenter.cpp
   features/geodesic_map.cpp
   features/feature_detector.cpp

@@ -12,6 +12,7 @@ add_executable(opensf_tests
   test_sources.cpp
   test_prefetch_record.cpp
   test_segmentation.cpp
+  test_contours.cpp
   test_geodesic.cpp
   test_features.cpp
   test_tracker.cpp

@@ -28,9 +28,9 @@ constexpr float kFloorMaxNormalX = 0.35f; // |n.x|: and the camera is not rolled
 constexpr int kFloorIterations = 150;
 constexpr int kFloorSamples = 3000;
 
-// The first u in [u, end) with a non-zero label, end if none; eight
-// labels at a time across the empty parts of a row.
-inline int nextLabelled(const std::uint8_t* labels, int u, int end) {
+// The first u in [u, end) with a non-zero value, end if none; eight at a
+// time across the empty parts of a row.
+inline int nextNonZero(const std::uint8_t* labels, int u, int end) {
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
     std::memcpy(&eight, labels + u, sizeof eight);
@@ -40,13 +40,22 @@ inline int nextLabelled(const std::uint8_t* labels, int u, int end) {
   return u;
 }
 
-// cv::drawContours(..., FILLED) of one contour: the same polygon fill
-// (cv::fillPoly, 8-connected edges), without building a CvSeq and its
-// storage on every call.
-void fillContour(cv::Mat1b& image, const std::vector<cv::Point>& contour, std::uint8_t value) {
-  const cv::Point* points = contour.data();
-  const int count = static_cast<int>(contour.size());
-  cv::fillPoly(image, &points, &count, 1, cv::Scalar(value), cv::LINE_8);
+// cv::boundingRect of a mask's non-zero pixels, eight at a time across
+// the empty parts of each row (most of a frame is empty).
+cv::Rect nonZeroBox(const cv::Mat1b& mask) {
+  int x0 = mask.cols, x1 = -1, y0 = -1, y1 = -1;
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* row = mask.ptr<std::uint8_t>(y);
+    const int first = nextNonZero(row, 0, mask.cols);
+    if (first == mask.cols) continue;
+    if (y0 < 0) y0 = y;
+    y1 = y;
+    x0 = std::min(x0, first);
+    int last = mask.cols - 1;
+    while (last > x1 && row[last] == 0) --last;
+    x1 = std::max(x1, last);
+  }
+  return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
 // How near a shadow-cut part must be to the user's outline to belong to it.
@@ -148,6 +157,35 @@ void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& 
       const auto* in = row_min_.ptr<std::uint8_t>(y);
       for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = std::min(out[u], in[u]);
     }
+  }
+}
+
+void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
+  // cv::medianBlur (k x k, replicated border) of a 0/255 image, which is all
+  // the foreground ever holds: the median is 255 exactly when most of the
+  // window is, so it is a count, separable and vectorisable, instead of a
+  // sort per pixel (and without medianBlur's bordered copy for k > 5).
+  const int w = src.cols, h = src.rows, a = k / 2;
+  const int majority = k * k / 2;  // 255 when more than this many are 255
+  column_counts_.resize(static_cast<std::size_t>(w + 2 * a));
+  window_counts_.resize(static_cast<std::size_t>(w));
+  std::uint8_t* col = column_counts_.data() + a;
+  std::uint8_t* win = window_counts_.data();
+  for (int v = 0; v < h; ++v) {
+    std::fill_n(col, w, std::uint8_t{0});
+    for (int dy = -a; dy <= a; ++dy) {
+      const auto* in = src.ptr<std::uint8_t>(std::clamp(v + dy, 0, h - 1));
+      for (int u = 0; u < w; ++u) col[u] = static_cast<std::uint8_t>(col[u] + (in[u] != 0));
+    }
+    for (int j = 1; j <= a; ++j) {
+      col[-j] = col[0];
+      col[w - 1 + j] = col[w - 1];
+    }
+    std::copy_n(col - a, w, win);
+    for (int dx = 1 - a; dx <= a; ++dx)
+      for (int u = 0; u < w; ++u) win[u] = static_cast<std::uint8_t>(win[u] + col[u + dx]);
+    auto* out = dst.ptr<std::uint8_t>(v);
+    for (int u = 0; u < w; ++u) out[u] = win[u] > majority ? 255 : 0;
   }
 }
 
@@ -328,12 +366,12 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
         const cv::Point d = part[a] - outline[b];
         near = d.x * d.x + d.y * d.y <= gap * gap;
       }
-    if (near) fillContour(labels_, part, label);
+    if (near) filler_.fill(labels_, part, label);
   }
 }
 
 void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out) {
-  // out.contours is not cleared here: findContours resizes it and refills
+  // out.contours is not cleared here: the tracer resizes it and refills
   // the inner vectors, which keep their capacity from the last frame.
   out.users.clear();
   out.points.clear();
@@ -367,7 +405,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   // of the frame).
   const int median = params_.segmentation.median_blur_size;
   const cv::Rect frame_rect(0, 0, w, h);
-  cv::Rect roi = cv::boundingRect(out.foreground);
+  cv::Rect roi = nonZeroBox(out.foreground);
   if (!roi.empty()) {
     const int pad = std::max(kernel_.cols, 1) / 2 + std::max(median, 1) / 2 + 2;
     roi = cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad) & frame_rect;
@@ -382,16 +420,16 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     if (!kernel_.empty()) {
       erodeRect(out.foreground, roi, params_.segmentation.eroding_size, eroded_);
       if (median > 1)
-        cv::medianBlur(eroded, fg, median);
+        binaryMedian(eroded, median, fg);
       else
         eroded.copyTo(fg);
     } else if (median > 1) {
       fg.copyTo(eroded);
-      cv::medianBlur(eroded, fg, median);
+      binaryMedian(eroded, median, fg);
     }
-    cv::findContours(fg, out.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+    tracer_.trace(fg, roi.tl(), out.contours);
   } else {
-    out.contours.clear();
+    tracer_.trace(cv::Mat1b(), {0, 0}, out.contours);  // none; their buffers are kept
   }
   // The manual ignores contours shorter than W*H/contours_factor points; a
   // person seen side-on at 3 m has an outline of about that length, so the
@@ -405,7 +443,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
     if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera)) continue;
-    fillContour(labels_, contour, static_cast<std::uint8_t>(n + 1));
+    filler_.fill(labels_, contour, static_cast<std::uint8_t>(n + 1));
     is_candidate_[static_cast<std::size_t>(i)] = 1;
     candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};
     overlap_[static_cast<std::size_t>(n)].fill(0);
@@ -429,7 +467,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     const auto* d = depth.ptr<std::uint16_t>(v);
     const auto* prev = have_previous ? previous_map_.ptr<std::uint8_t>(v) : nullptr;
     const int end = area.x + area.width;
-    for (int u = nextLabelled(l, area.x, end); u < end; u = nextLabelled(l, u, end)) {
+    for (int u = nextNonZero(l, area.x, end); u < end; u = nextNonZero(l, u, end)) {
       const std::uint8_t label = l[u];
       const auto c = static_cast<std::size_t>(label - 1);
       long long count = 0, sum_u = 0;
@@ -491,7 +529,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     const float ry = rays_.ry(v);
     // Unlabelled pixels are nobody: already zero in the map and the mask.
     const int end = area.x + area.width;
-    for (int u = nextLabelled(l, area.x, end); u < end; u = nextLabelled(l, u + 1, end)) {
+    for (int u = nextNonZero(l, area.x, end); u < end; u = nextNonZero(l, u + 1, end)) {
       const auto id = d[u] != 0 ? static_cast<std::uint8_t>(id_of_label_[l[u]]) : std::uint8_t{0};
       map[u] = id;
       const bool user = id != 0 && id == tracked_id;

@@ -14,6 +14,7 @@
 #include "core/camera/intrinsics.h"
 #include "core/camera/ray_table.h"
 #include "core/segmentation/background_model.h"
+#include "core/segmentation/contours.h"
 #include "core/segmentation/segmentation_params.h"
 
 namespace opensf {
@@ -77,6 +78,7 @@ class Segmenter {
   void thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
   void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);
   void erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst);
+  void binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst);
   void findFloor(const cv::Mat1w& depth, FloorPlane& floor);
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground, const cv::Mat1w& depth,
                    const CameraIntrinsics& camera);
@@ -89,6 +91,9 @@ class Segmenter {
   cv::Mat1b eroded_;
   cv::Mat1b row_min_;                // the erosion's horizontal pass
   std::vector<std::uint8_t> row_;    // one input row with a 255 border
+  std::vector<std::uint8_t> column_counts_, window_counts_;  // the median's
+  ContourTracer tracer_;
+  ContourFiller filler_;
   cv::Mat1b labels_;       // candidate index + 1 per filled contour
   cv::Mat1b previous_map_;
   cv::Mat kernel_;
