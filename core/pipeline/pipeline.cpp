@@ -76,10 +76,10 @@ void Pipeline::process(const Frame& frame, FrameResult& result) {
 
   auto t = Clock::now();
   segmenter_.process(frame.depth, camera_, result.segment);
-  if (segmenter_.background().empty())
-    result.background.release();
-  else
-    segmenter_.background().copyTo(result.background);
+  // The model's image itself, not a copy (614 KB a frame at 640x480): like
+  // every buffer of the result it is valid until the next process() call, and
+  // deepCopy() clones it for a snapshot.
+  result.background = segmenter_.background();
   result.times.segmentation_ms = millisecondsSince(t);
 
   t = Clock::now();

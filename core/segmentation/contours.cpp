@@ -1,6 +1,7 @@
 #include "core/segmentation/contours.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace opensf {
 namespace {
@@ -82,9 +83,18 @@ void ContourTracer::trace(const cv::Mat1b& image, cv::Point offset, std::vector<
     const std::uint8_t* row = base + static_cast<std::size_t>(y) * static_cast<std::size_t>(stride_);
     std::uint8_t prev = kOff;
     int last_mark = 0;  // the column of the last border mark met on this row (column 0 is off)
-    for (int x = 1; x < w - 1; ++x) {
+    for (int x = 1;; ++x) {
+      // Only where the value changes is there something to do: runs of one
+      // value are skipped eight pixels at a time.
+      const std::uint64_t same = 0x0101010101010101ull * prev;
+      for (; x + 8 <= w - 1; x += 8) {
+        std::uint64_t eight;
+        std::memcpy(&eight, row + x, sizeof eight);
+        if (eight != same) break;
+      }
+      while (x < w - 1 && row[x] == prev) ++x;
+      if (x >= w - 1) break;
       const std::uint8_t p = row[x];
-      if (p == prev) continue;
       if (prev == kOff && p == kOn) {
         // An outer border starts here, unless the last mark says we are
         // inside a component already followed (in its hole).

@@ -40,6 +40,30 @@ inline int nextNonZero(const std::uint8_t* labels, int u, int end) {
   return u;
 }
 
+// The last u in [begin, end) with a non-zero value, begin - 1 if none.
+inline int lastNonZero(const std::uint8_t* row, int begin, int end) {
+  int u = end;
+  for (; u - 8 >= begin; u -= 8) {
+    std::uint64_t eight;
+    std::memcpy(&eight, row + u - 8, sizeof eight);
+    if (eight != 0) break;
+  }
+  while (u > begin && row[u - 1] == 0) --u;
+  return u - 1;
+}
+
+// The first u in [u, end) whose value is not `value`, end if none.
+inline int runEnd(const std::uint8_t* row, int u, int end, std::uint8_t value) {
+  const std::uint64_t same = 0x0101010101010101ull * value;
+  for (; u + 8 <= end; u += 8) {
+    std::uint64_t eight;
+    std::memcpy(&eight, row + u, sizeof eight);
+    if (eight != same) break;
+  }
+  while (u < end && row[u] == value) ++u;
+  return u;
+}
+
 // cv::boundingRect of a mask's non-zero pixels, eight at a time across
 // the empty parts of each row (most of a frame is empty).
 cv::Rect nonZeroBox(const cv::Mat1b& mask) {
@@ -51,9 +75,7 @@ cv::Rect nonZeroBox(const cv::Mat1b& mask) {
     if (y0 < 0) y0 = y;
     y1 = y;
     x0 = std::min(x0, first);
-    int last = mask.cols - 1;
-    while (last > x1 && row[last] == 0) --last;
-    x1 = std::max(x1, last);
+    x1 = std::max(x1, lastNonZero(row, std::max(first, x1), mask.cols));
   }
   return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
@@ -175,7 +197,13 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
     std::fill_n(col, w, std::uint8_t{0});
     for (int dy = -a; dy <= a; ++dy) {
       const auto* in = src.ptr<std::uint8_t>(std::clamp(v + dy, 0, h - 1));
-      for (int u = 0; u < w; ++u) col[u] = static_cast<std::uint8_t>(col[u] + (in[u] != 0));
+      int u = 0;
+#if CV_SIMD128
+      // (no unsigned byte compare in SSE2 for GCC to vectorise the loop with)
+      for (; u + 16 <= w; u += 16)  // col - 0xFF = col + 1 where the pixel is set
+        cv::v_store(col + u, cv::v_sub_wrap(cv::v_load(col + u), cv::v_load(in + u) != cv::v_setzero_u8()));
+#endif
+      for (; u < w; ++u) col[u] = static_cast<std::uint8_t>(col[u] + (in[u] != 0));
     }
     for (int j = 1; j <= a; ++j) {
       col[-j] = col[0];
@@ -185,7 +213,12 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
     for (int dx = 1 - a; dx <= a; ++dx)
       for (int u = 0; u < w; ++u) win[u] = static_cast<std::uint8_t>(win[u] + col[u + dx]);
     auto* out = dst.ptr<std::uint8_t>(v);
-    for (int u = 0; u < w; ++u) out[u] = win[u] > majority ? 255 : 0;
+    int u = 0;
+#if CV_SIMD128
+    const cv::v_uint8x16 vmajority = cv::v_setall_u8(static_cast<std::uint8_t>(majority));
+    for (; u + 16 <= w; u += 16) cv::v_store(out + u, cv::v_load(win + u) > vmajority);
+#endif
+    for (; u < w; ++u) out[u] = win[u] > majority ? 255 : 0;
   }
 }
 
@@ -528,19 +561,27 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     auto* mask = out.user_mask.ptr<std::uint8_t>(v);
     const float ry = rays_.ry(v);
     // Unlabelled pixels are nobody: already zero in the map and the mask.
+    // Along a run of one label the id is one value, so the map and the mask
+    // are plain (vectorised) selects on "has a reading".
     const int end = area.x + area.width;
-    for (int u = nextNonZero(l, area.x, end); u < end; u = nextNonZero(l, u + 1, end)) {
-      const auto id = d[u] != 0 ? static_cast<std::uint8_t>(id_of_label_[l[u]]) : std::uint8_t{0};
-      map[u] = id;
-      const bool user = id != 0 && id == tracked_id;
-      mask[u] = user ? 255 : 0;
-      if (user) {
-        ++out.user_pixels;
-        const float z = d[u] * 0.001f;
-        out.points.emplace_back(rays_.rx(u) * z, ry * z, z);
+    for (int u = nextNonZero(l, area.x, end); u < end;) {
+      const int stop = runEnd(l, u, end, l[u]);
+      const auto id = static_cast<std::uint8_t>(id_of_label_[l[u]]);
+      if (id != 0) {
+        for (int k = u; k < stop; ++k) map[k] = d[k] != 0 ? id : std::uint8_t{0};
+        if (id == tracked_id) {
+          for (int k = u; k < stop; ++k) mask[k] = d[k] != 0 ? 255 : 0;
+          for (int k = u; k < stop; ++k) {
+            if (d[k] == 0) continue;
+            const float z = d[k] * 0.001f;
+            out.points.emplace_back(rays_.rx(k) * z, ry * z, z);
+          }
+        }
       }
+      u = nextNonZero(l, stop, end);
     }
   }
+  out.user_pixels = static_cast<int>(out.points.size());
   out.user_map.copyTo(previous_map_);
   if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
 }
