@@ -210,6 +210,7 @@ static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int
     const int j = i + off;
     const float dj = dist[j];
     if (dj < 0) continue;  // off the body (the padding is off the body too)
+    if (dj <= di) continue;  // di + a length >= di >= dj: no improvement, skip the sqrt (exact)
     const cv::Vec3f& q = pts[j];
     const float dz = q[2] - p[2];
     if (std::abs(dz) > max_dz) continue;  // a depth step: not the same surface

@@ -491,36 +491,37 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   area = area.empty() ? cv::Rect() : cv::Rect(area.x - gapFor(w), area.y - gapFor(w), area.width + 2 * gapFor(w),
                                               area.height + 2 * gapFor(w)) & cv::Rect(0, 0, w, h);
   // One pass: pixels, centroid and overlap with last frame's ids per
-  // candidate. Unlabelled pixels are skipped eight at a time; along a run of
-  // one label the sums stay in registers (integers: the same sums exactly),
-  // and the overlap is counted per run of one previous id.
+  // candidate. Unlabelled pixels are skipped eight at a time; a run of one
+  // label is cut into runs of one previous id, each summed in one tight loop
+  // (integers: the same sums exactly).
   const bool have_previous = previous_map_.size() == depth.size();
   for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
     const auto* d = depth.ptr<std::uint16_t>(v);
     const auto* prev = have_previous ? previous_map_.ptr<std::uint8_t>(v) : nullptr;
     const int end = area.x + area.width;
-    for (int u = nextNonZero(l, area.x, end); u < end; u = nextNonZero(l, u, end)) {
+    for (int u = nextNonZero(l, area.x, end); u < end;) {
       const std::uint8_t label = l[u];
       const auto c = static_cast<std::size_t>(label - 1);
+      const int stop = runEnd(l, u, end, label);
+      // Pixels with a reading, their u sum, and (per sub-run of one previous id) the overlap.
       long long count = 0, sum_u = 0;
-      int prev_id = -1, prev_run = 0;
-      for (; u < end && l[u] == label; ++u) {
-        if (d[u] == 0) continue;
-        ++count;
-        sum_u += u;
-        if (!prev) continue;
-        if (prev[u] != prev_id) {
-          if (prev_id >= 0) overlap_[c][static_cast<std::size_t>(prev_id)] += prev_run;
-          prev_id = prev[u];
-          prev_run = 0;
+      while (u < stop) {
+        const int sub_end = prev ? std::min(stop, runEnd(prev, u, stop, prev[u])) : stop;
+        int sub_count = 0;
+        for (int k = u; k < sub_end; ++k) {
+          const int has = d[k] != 0;
+          sub_count += has;
+          sum_u += has * k;
         }
-        ++prev_run;
+        if (prev) overlap_[c][prev[u]] += sub_count;
+        count += sub_count;
+        u = sub_end;
       }
-      if (prev_id >= 0) overlap_[c][static_cast<std::size_t>(prev_id)] += prev_run;
       candidates_[c].pixels += static_cast<int>(count);
       sum_u_[c] += static_cast<double>(sum_u);
       sum_v_[c] += static_cast<double>(count * v);
+      u = nextNonZero(l, stop, end);
     }
   }
   assignIds(n);
