@@ -32,6 +32,16 @@ target_compile_definitions(opensf_tests PRIVATE
   OPENSF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(opensf_tests DISCOVERY_TIMEOUT 60)
 
+# Allocations per frame in steady state (issue #5): a binary of its own, as it
+# interposes malloc (the CLI's counter) for everything it runs; it skips under
+# the sanitizers, which own malloc.
+add_executable(opensf_alloc_tests test_allocations.cpp test_support.cpp
+  ${PROJECT_SOURCE_DIR}/app/cli/allocation_counter.cpp)
+target_include_directories(opensf_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(opensf_alloc_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
+target_compile_definitions(opensf_alloc_tests PRIVATE OPENSF_SHARED_DIR="${OPENSF_SHARED_DIR}")
+gtest_discover_tests(opensf_alloc_tests DISCOVERY_TIMEOUT 60)
+
 # The CLI end to end: exit codes and one-line errors.
 add_test(NAME cli.params_md_is_current
   COMMAND ${CMAKE_COMMAND} -DOPENSF=$<TARGET_FILE:opensf> -DDOC=${PROJECT_SOURCE_DIR}/docs/parameters.md

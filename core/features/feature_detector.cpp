@@ -48,55 +48,68 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
 
   // Nearest-neighbour resize of the working map to the iso-patch grid.
   resized_.create(rh, rw);
+  source_x_.resize(static_cast<std::size_t>(rw));
+  for (int x = 0; x < rw; ++x) source_x_[static_cast<std::size_t>(x)] = std::min(map.width - 1, x * map.width / rw);
   for (int y = 0; y < rh; ++y) {
     const int sy = std::min(map.height - 1, y * map.height / rh);
     auto* row = resized_.ptr<float>(y);
-    for (int x = 0; x < rw; ++x) row[x] = map.distanceAt(std::min(map.width - 1, x * map.width / rw), sy);
+    for (int x = 0; x < rw; ++x) row[x] = map.distanceAt(source_x_[static_cast<std::size_t>(x)], sy);
   }
   // 3x3 median against speckle; it must not grow the body, only smooth it.
   cv::medianBlur(resized_, smoothed_, 3);
   const float band_width = static_cast<float>(std::max(1e-3, params_.iso_patch_width));
-  bands_.create(rh, rw);
+  // Bands and patch labels on a grid with a one-cell border off the body
+  // (band -1), so the flood below needs no bounds checks.
+  const int ps = rw + 2;
+  bands_.create(rh + 2, ps);
+  fillMat(bands_, -1);
+  labels_.assign(static_cast<std::size_t>(ps) * static_cast<std::size_t>(rh + 2), -1);
   for (int y = 0; y < rh; ++y) {
     const auto* r = resized_.ptr<float>(y);
     const auto* s = smoothed_.ptr<float>(y);
-    auto* b = bands_.ptr<int>(y);
+    auto* b = bands_.ptr<int>(y + 1) + 1;
     for (int x = 0; x < rw; ++x) b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
   }
 
-  // Iso-patches: 8-connected regions of one band, flooded with an explicit stack.
+  // Iso-patches: 8-connected regions of one band, flooded with an explicit
+  // stack, neighbours in the same order as a dy-then-dx scan (ties for a
+  // patch's farthest pixel go to the first one met).
   tips_.clear();
-  int* labels = out.patches.ptr<int>(0);
+  int* labels = labels_.data();
   const int* bands = bands_.ptr<int>(0);
   const float* smooth = smoothed_.ptr<float>(0);
-  for (int start = 0; start < rw * rh; ++start) {
-    if (bands[start] < 0 || labels[start] >= 0) continue;
-    const int band = bands[start];
-    const int label = out.patch_count++;
-    bool higher_neighbour = false;
-    Tip tip{-1.0f, {start % rw, start / rw}};
-    stack_.clear();
-    stack_.push_back(start);
-    labels[start] = label;
-    while (!stack_.empty()) {
-      const int i = stack_.back();
-      stack_.pop_back();
-      const int x = i % rw, y = i / rw;
-      if (smooth[i] > tip.distance) tip = {smooth[i], {x, y}};
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= rw || ny >= rh) continue;
-          const int j = ny * rw + nx;
+  const int neighbours[8] = {-ps - 1, -ps, -ps + 1, -1, 1, ps - 1, ps, ps + 1};
+  for (int y = 0; y < rh; ++y) {
+    for (int x = 0; x < rw; ++x) {
+      const int start = (y + 1) * ps + x + 1;
+      if (bands[start] < 0 || labels[start] >= 0) continue;
+      const int band = bands[start];
+      const int label = out.patch_count++;
+      bool higher_neighbour = false;
+      Tip tip{-1.0f, {x, y}};
+      stack_.clear();
+      stack_.push_back(start);
+      labels[start] = label;
+      while (!stack_.empty()) {
+        const int i = stack_.back();
+        stack_.pop_back();
+        const int ix = i % ps - 1, iy = i / ps - 1;
+        const float here = smooth[iy * rw + ix];
+        if (here > tip.distance) tip = {here, {ix, iy}};
+        for (const int off : neighbours) {
+          const int j = i + off;
           if (bands[j] > band) higher_neighbour = true;
           if (bands[j] == band && labels[j] < 0) {
             labels[j] = label;
             stack_.push_back(j);
           }
         }
+      }
+      if (!higher_neighbour) tips_.push_back(tip);
     }
-    if (!higher_neighbour) tips_.push_back(tip);
   }
+  for (int y = 0; y < rh; ++y)
+    std::copy_n(labels + (y + 1) * ps + 1, rw, out.patches.ptr<int>(y));
   out.tip_patches = static_cast<int>(tips_.size());
 
   // Each tip climbs the working map to its local maximum.

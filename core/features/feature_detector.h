@@ -52,7 +52,9 @@ class FeatureDetector {
   Params params_;
   cv::Mat1f resized_;
   cv::Mat1f smoothed_;
-  cv::Mat1i bands_;
+  cv::Mat1i bands_;              // padded by one cell (-1)
+  std::vector<int> labels_;      // patch per padded cell
+  std::vector<int> source_x_;    // the resize's source column per column
   std::vector<int> stack_;
   struct Tip {
     float distance;
