@@ -78,7 +78,8 @@ void ContourTracer::trace(const cv::Mat1b& image, cv::Point offset, std::vector<
     for (int x = 0; x < w - 2; ++x) row[x + 1] = in[x] != 0 ? kOn : kOff;
   }
 
-  std::size_t count = 0;
+  points_.clear();
+  starts_.clear();
   for (int y = 1; y < h - 1; ++y) {
     const std::uint8_t* row = base + static_cast<std::size_t>(y) * static_cast<std::size_t>(stride_);
     std::uint8_t prev = kOff;
@@ -99,17 +100,8 @@ void ContourTracer::trace(const cv::Mat1b& image, cv::Point offset, std::vector<
         // An outer border starts here, unless the last mark says we are
         // inside a component already followed (in its hole).
         if (!isPositive(row[last_mark])) {
-          if (count == contours.size()) {
-            if (spare_.empty()) {
-              contours.emplace_back();
-            } else {
-              contours.push_back(std::move(spare_.back()));
-              spare_.pop_back();
-            }
-          }
-          std::vector<cv::Point>& points = contours[count++];
-          points.clear();
-          follow(y * stride_ + x, {x - 1 + offset.x, y - 1 + offset.y}, points);
+          starts_.push_back(static_cast<int>(points_.size()));
+          follow(y * stride_ + x, {x - 1 + offset.x, y - 1 + offset.y}, points_);
           prev = row[x];  // now marked; the last mark stays where it was
           continue;
         }
@@ -121,13 +113,29 @@ void ContourTracer::trace(const cv::Mat1b& image, cv::Point offset, std::vector<
       if (isMark(p)) last_mark = x;
     }
   }
-  // Surplus vectors keep their buffers for a later frame with more contours.
+  // Into the output, the last found first as OpenCV lists them. Slot k
+  // keeps its vector (surplus ones wait in spare_ and come back in the same
+  // order), so its capacity is the longest contour it ever held: replaying
+  // frames allocates nothing.
+  const std::size_t count = starts_.size();
   while (contours.size() > count) {
     spare_.push_back(std::move(contours.back()));
     contours.pop_back();
   }
-  // OpenCV lists the contours last found first.
-  std::reverse(contours.begin(), contours.end());
+  while (contours.size() < count) {
+    if (spare_.empty()) {
+      contours.emplace_back();
+      spare_.reserve(contours.size());  // room to park every vector there is: never grows later
+    } else {
+      contours.push_back(std::move(spare_.back()));
+      spare_.pop_back();
+    }
+  }
+  starts_.push_back(static_cast<int>(points_.size()));
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t found = count - 1 - k;
+    contours[k].assign(points_.begin() + starts_[found], points_.begin() + starts_[found + 1]);
+  }
 }
 
 void ContourFiller::fill(cv::Mat1b& image, const std::vector<cv::Point>& contour, std::uint8_t value) {

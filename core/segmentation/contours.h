@@ -24,7 +24,7 @@ class ContourTracer {
   // `image`, every point shifted by `offset`; components inside another one's
   // hole are not listed (RETR_EXTERNAL). `contours` is resized to the count;
   // its inner vectors keep their capacity (surplus ones are kept here for the
-  // next frame), so a steady stream of frames allocates nothing.
+  // next frame), so frames seen before allocate nothing.
   void trace(const cv::Mat1b& image, cv::Point offset, std::vector<std::vector<cv::Point>>& contours);
 
  private:
@@ -32,6 +32,8 @@ class ContourTracer {
 
   cv::Mat1b work_;  // the image with a zero border, 0/1, then the border marks
   int stride_ = 0;
+  std::vector<cv::Point> points_;  // every contour's points, in the order found
+  std::vector<int> starts_;        // where each contour begins in points_
   std::vector<std::vector<cv::Point>> spare_;
 };
 

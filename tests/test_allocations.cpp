@@ -1,0 +1,141 @@
+// Issue #5: no heap allocation per frame in steady state, segmentation
+// through feature tracking. This binary interposes malloc (the opensf CLI's
+// counter, app/cli/allocation_counter.cpp), so operator new and OpenCV's
+// buffers are both counted. It counts allocations, it times nothing. Under a
+// sanitizer the sanitizer owns malloc and the tests skip.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli/allocation_counter.h"
+#include "core/io/depth_png.h"
+#include "core/pipeline/param_set.h"
+#include "core/pipeline/pipeline.h"
+#include "core/sources/source_factory.h"
+#include "tests/test_support.h"
+
+namespace opensf {
+namespace {
+
+// The four stages as Pipeline::process runs them, each counted apart.
+class Stages {
+ public:
+  explicit Stages(const ParamSet& params)
+      : segmenter_({params.background, params.segmentation}),
+        geodesic_({params.geodesic}),
+        detector_(params.features),
+        tracker_(params.tracking) {}
+
+  // Allocations of segmentation, geodesic, features and tracking on this frame.
+  std::array<std::uint64_t, 4> process(const cv::Mat1w& depth, const CameraIntrinsics& camera) {
+    std::array<std::uint64_t, 4> counts{};
+    std::uint64_t before = cli::threadAllocations();
+    const auto lap = [&](std::size_t k) {
+      const std::uint64_t now = cli::threadAllocations();
+      counts[k] = now - before;
+      before = now;
+    };
+    segmenter_.process(depth, camera, segment_);
+    lap(0);
+    geodesic_.process(depth, segment_.user_mask, segment_.centroid, camera, map_);
+    lap(1);
+    detector_.process(map_, features_);
+    lap(2);
+    tracker_.process(features_, camera, tracks_);
+    lap(3);
+    return counts;
+  }
+  const UserSegment& segment() const { return segment_; }
+  const FeatureSet& features() const { return features_; }
+
+ private:
+  Segmenter segmenter_;
+  GeodesicMapper geodesic_;
+  FeatureDetector detector_;
+  FeatureTracker tracker_;
+  UserSegment segment_;
+  GeodesicMap map_;
+  FeatureSet features_;
+  std::vector<Track> tracks_;
+};
+
+// Plays `frames` `rounds` times; the first `warmup` rounds are not counted.
+// Returns the allocations per stage over the counted rounds.
+std::array<std::uint64_t, 4> countSteadyState(Stages& stages, const std::vector<cv::Mat1w>& frames,
+                                              const CameraIntrinsics& camera, int warmup, int rounds,
+                                              int* frames_with_user = nullptr) {
+  std::array<std::uint64_t, 4> total{};
+  for (int round = 0; round < rounds; ++round)
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const auto counts = stages.process(frames[i], camera);
+      if (round < warmup) continue;
+      for (std::size_t k = 0; k < 4; ++k) {
+        if (counts[k] > 0 && total[k] == 0) ADD_FAILURE() << "stage " << k << " allocated on frame " << i << " of round " << round;
+        total[k] += counts[k];
+      }
+      if (frames_with_user) *frames_with_user += stages.segment().user_pixels > 0;
+    }
+  return total;
+}
+
+#define OPENSF_REQUIRE_COUNTING()                                                                        \
+  if (!cli::allocationCountingEnabled())                                                                 \
+  GTEST_SKIP() << "allocations are not counted in a sanitizer build (the sanitizer owns malloc)"
+
+TEST(SteadyState, CountingSeesOpenCvAndOperatorNew) {
+  OPENSF_REQUIRE_COUNTING();
+  const std::uint64_t before = cli::threadAllocations();
+  cv::Mat1b image(480, 640);
+  auto* boxed = new int(1);
+  delete boxed;
+  EXPECT_GE(cli::threadAllocations() - before, 2u);
+}
+
+TEST(SteadyState, RealFramesAllocateNothing) {
+  OPENSF_REQUIRE_COUNTING();
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  std::vector<cv::Mat1w> frames;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().extension() == ".png") frames.push_back(readDepthPng(entry.path()));
+  ASSERT_FALSE(frames.empty());
+  const CameraIntrinsics camera = CameraIntrinsics::kinectV1(640, 480);
+  for (const std::string method : {"first", "none"}) {
+    SCOPED_TRACE("background.method " + method);
+    ParamSet params;
+    params.background.method = method;
+    Stages stages(params);
+    stages.process(cv::Mat1w(480, 640, std::uint16_t{0}), camera);  // background-removed frames: an empty background
+    int with_user = 0;
+    const auto counts = countSteadyState(stages, frames, camera, 20, 30, &with_user);
+    EXPECT_GT(with_user, 0);
+    EXPECT_EQ(counts[0], 0u) << "segmentation";
+    EXPECT_EQ(counts[1], 0u) << "geodesic map";
+    EXPECT_EQ(counts[2], 0u) << "features";
+    EXPECT_EQ(counts[3], 0u) << "tracking";
+  }
+}
+
+TEST(SteadyState, SyntheticClipAllocatesNothing) {
+  OPENSF_REQUIRE_COUNTING();
+  // A clip played twice: the second pass sees no buffer size the first did not.
+  const ParamSet params;
+  const auto source = openSource("synthetic:wave_right", params);
+  std::vector<cv::Mat1w> frames;
+  Frame frame;
+  while (source->read(frame)) frames.push_back(frame.depth.clone());
+  ASSERT_GT(frames.size(), 100u);
+  Stages stages(params);
+  int with_user = 0;
+  const auto counts = countSteadyState(stages, frames, source->info().intrinsics, 1, 2, &with_user);
+  EXPECT_GT(with_user, 100);
+  EXPECT_EQ(counts[0], 0u) << "segmentation";
+  EXPECT_EQ(counts[1], 0u) << "geodesic map";
+  EXPECT_EQ(counts[2], 0u) << "features";
+  EXPECT_EQ(counts[3], 0u) << "tracking";
+}
+
+}  // namespace
+}  // namespace opensf
