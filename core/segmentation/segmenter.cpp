@@ -190,9 +190,7 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
   const int w = src.cols, h = src.rows, a = k / 2;
   const int majority = k * k / 2;  // 255 when more than this many are 255
   column_counts_.resize(static_cast<std::size_t>(w + 2 * a));
-  window_counts_.resize(static_cast<std::size_t>(w));
   std::uint8_t* col = column_counts_.data() + a;
-  std::uint8_t* win = window_counts_.data();
   for (int v = 0; v < h; ++v) {
     std::fill_n(col, w, std::uint8_t{0});
     for (int dy = -a; dy <= a; ++dy) {
@@ -209,16 +207,22 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
       col[-j] = col[0];
       col[w - 1 + j] = col[w - 1];
     }
-    std::copy_n(col - a, w, win);
-    for (int dx = 1 - a; dx <= a; ++dx)
-      for (int u = 0; u < w; ++u) win[u] = static_cast<std::uint8_t>(win[u] + col[u + dx]);
     auto* out = dst.ptr<std::uint8_t>(v);
     int u = 0;
 #if CV_SIMD128
+    // The window's k column counts summed in registers, 16 pixels at a time.
     const cv::v_uint8x16 vmajority = cv::v_setall_u8(static_cast<std::uint8_t>(majority));
-    for (; u + 16 <= w; u += 16) cv::v_store(out + u, cv::v_load(win + u) > vmajority);
+    for (; u + 16 <= w; u += 16) {
+      cv::v_uint8x16 sum = cv::v_load(col + u - a);
+      for (int dx = 1 - a; dx <= a; ++dx) sum = cv::v_add_wrap(sum, cv::v_load(col + u + dx));
+      cv::v_store(out + u, sum > vmajority);
+    }
 #endif
-    for (; u < w; ++u) out[u] = win[u] > majority ? 255 : 0;
+    for (; u < w; ++u) {
+      int sum = 0;
+      for (int dx = -a; dx <= a; ++dx) sum += col[u + dx];
+      out[u] = sum > majority ? 255 : 0;
+    }
   }
 }
 
@@ -572,10 +576,16 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
         for (int k = u; k < stop; ++k) map[k] = d[k] != 0 ? id : std::uint8_t{0};
         if (id == tracked_id) {
           for (int k = u; k < stop; ++k) mask[k] = d[k] != 0 ? 255 : 0;
+          // Sized first, then written through a pointer: no capacity check per point.
+          int readings = 0;
+          for (int k = u; k < stop; ++k) readings += d[k] != 0;
+          const std::size_t first = out.points.size();
+          out.points.resize(first + static_cast<std::size_t>(readings));  // within the reserve
+          Eigen::Vector3f* point = out.points.data() + first;
           for (int k = u; k < stop; ++k) {
             if (d[k] == 0) continue;
             const float z = d[k] * 0.001f;
-            out.points.emplace_back(rays_.rx(k) * z, ry * z, z);
+            *point++ = {rays_.rx(k) * z, ry * z, z};
           }
         }
       }

@@ -91,7 +91,7 @@ class Segmenter {
   cv::Mat1b eroded_;
   cv::Mat1b row_min_;                // the erosion's horizontal pass
   std::vector<std::uint8_t> row_;    // one input row with a 255 border
-  std::vector<std::uint8_t> column_counts_, window_counts_;  // the median's
+  std::vector<std::uint8_t> column_counts_;  // the median's, per column of the window's rows
   ContourTracer tracer_;
   ContourFiller filler_;
   cv::Mat1b labels_;       // candidate index + 1 per filled contour
