@@ -28,9 +28,9 @@ constexpr float kFloorMaxNormalX = 0.35f; // |n.x|: and the camera is not rolled
 constexpr int kFloorIterations = 150;
 constexpr int kFloorSamples = 3000;
 
-// The first u in [u, end) with a non-zero label, end if none; eight
-// labels at a time across the empty parts of a row.
-inline int nextLabelled(const std::uint8_t* labels, int u, int end) {
+// The first u in [u, end) with a non-zero value, end if none; eight at a
+// time across the empty parts of a row.
+inline int nextNonZero(const std::uint8_t* labels, int u, int end) {
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
     std::memcpy(&eight, labels + u, sizeof eight);
@@ -40,13 +40,44 @@ inline int nextLabelled(const std::uint8_t* labels, int u, int end) {
   return u;
 }
 
-// cv::drawContours(..., FILLED) of one contour: the same polygon fill
-// (cv::fillPoly, 8-connected edges), without building a CvSeq and its
-// storage on every call.
-void fillContour(cv::Mat1b& image, const std::vector<cv::Point>& contour, std::uint8_t value) {
-  const cv::Point* points = contour.data();
-  const int count = static_cast<int>(contour.size());
-  cv::fillPoly(image, &points, &count, 1, cv::Scalar(value), cv::LINE_8);
+// The last u in [begin, end) with a non-zero value, begin - 1 if none.
+inline int lastNonZero(const std::uint8_t* row, int begin, int end) {
+  int u = end;
+  for (; u - 8 >= begin; u -= 8) {
+    std::uint64_t eight;
+    std::memcpy(&eight, row + u - 8, sizeof eight);
+    if (eight != 0) break;
+  }
+  while (u > begin && row[u - 1] == 0) --u;
+  return u - 1;
+}
+
+// The first u in [u, end) whose value is not `value`, end if none.
+inline int runEnd(const std::uint8_t* row, int u, int end, std::uint8_t value) {
+  const std::uint64_t same = 0x0101010101010101ull * value;
+  for (; u + 8 <= end; u += 8) {
+    std::uint64_t eight;
+    std::memcpy(&eight, row + u, sizeof eight);
+    if (eight != same) break;
+  }
+  while (u < end && row[u] == value) ++u;
+  return u;
+}
+
+// cv::boundingRect of a mask's non-zero pixels, eight at a time across
+// the empty parts of each row (most of a frame is empty).
+cv::Rect nonZeroBox(const cv::Mat1b& mask) {
+  int x0 = mask.cols, x1 = -1, y0 = -1, y1 = -1;
+  for (int y = 0; y < mask.rows; ++y) {
+    const auto* row = mask.ptr<std::uint8_t>(y);
+    const int first = nextNonZero(row, 0, mask.cols);
+    if (first == mask.cols) continue;
+    if (y0 < 0) y0 = y;
+    y1 = y;
+    x0 = std::min(x0, first);
+    x1 = std::max(x1, lastNonZero(row, std::max(first, x1), mask.cols));
+  }
+  return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
 // How near a shadow-cut part must be to the user's outline to belong to it.
@@ -147,6 +178,50 @@ void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& 
       if (y < 0 || y >= h) continue;
       const auto* in = row_min_.ptr<std::uint8_t>(y);
       for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = std::min(out[u], in[u]);
+    }
+  }
+}
+
+void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
+  // cv::medianBlur (k x k, replicated border) of a 0/255 image, which is all
+  // the foreground ever holds: the median is 255 exactly when most of the
+  // window is, so it is a count, separable and vectorisable, instead of a
+  // sort per pixel (and without medianBlur's bordered copy for k > 5).
+  const int w = src.cols, h = src.rows, a = k / 2;
+  const int majority = k * k / 2;  // 255 when more than this many are 255
+  column_counts_.resize(static_cast<std::size_t>(w + 2 * a));
+  std::uint8_t* col = column_counts_.data() + a;
+  for (int v = 0; v < h; ++v) {
+    std::fill_n(col, w, std::uint8_t{0});
+    for (int dy = -a; dy <= a; ++dy) {
+      const auto* in = src.ptr<std::uint8_t>(std::clamp(v + dy, 0, h - 1));
+      int u = 0;
+#if CV_SIMD128
+      // (no unsigned byte compare in SSE2 for GCC to vectorise the loop with)
+      for (; u + 16 <= w; u += 16)  // col - 0xFF = col + 1 where the pixel is set
+        cv::v_store(col + u, cv::v_sub_wrap(cv::v_load(col + u), cv::v_load(in + u) != cv::v_setzero_u8()));
+#endif
+      for (; u < w; ++u) col[u] = static_cast<std::uint8_t>(col[u] + (in[u] != 0));
+    }
+    for (int j = 1; j <= a; ++j) {
+      col[-j] = col[0];
+      col[w - 1 + j] = col[w - 1];
+    }
+    auto* out = dst.ptr<std::uint8_t>(v);
+    int u = 0;
+#if CV_SIMD128
+    // The window's k column counts summed in registers, 16 pixels at a time.
+    const cv::v_uint8x16 vmajority = cv::v_setall_u8(static_cast<std::uint8_t>(majority));
+    for (; u + 16 <= w; u += 16) {
+      cv::v_uint8x16 sum = cv::v_load(col + u - a);
+      for (int dx = 1 - a; dx <= a; ++dx) sum = cv::v_add_wrap(sum, cv::v_load(col + u + dx));
+      cv::v_store(out + u, sum > vmajority);
+    }
+#endif
+    for (; u < w; ++u) {
+      int sum = 0;
+      for (int dx = -a; dx <= a; ++dx) sum += col[u + dx];
+      out[u] = sum > majority ? 255 : 0;
     }
   }
 }
@@ -328,12 +403,12 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
         const cv::Point d = part[a] - outline[b];
         near = d.x * d.x + d.y * d.y <= gap * gap;
       }
-    if (near) fillContour(labels_, part, label);
+    if (near) filler_.fill(labels_, part, label);
   }
 }
 
 void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out) {
-  // out.contours is not cleared here: findContours resizes it and refills
+  // out.contours is not cleared here: the tracer resizes it and refills
   // the inner vectors, which keep their capacity from the last frame.
   out.users.clear();
   out.points.clear();
@@ -367,7 +442,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   // of the frame).
   const int median = params_.segmentation.median_blur_size;
   const cv::Rect frame_rect(0, 0, w, h);
-  cv::Rect roi = cv::boundingRect(out.foreground);
+  cv::Rect roi = nonZeroBox(out.foreground);
   if (!roi.empty()) {
     const int pad = std::max(kernel_.cols, 1) / 2 + std::max(median, 1) / 2 + 2;
     roi = cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad) & frame_rect;
@@ -382,16 +457,16 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     if (!kernel_.empty()) {
       erodeRect(out.foreground, roi, params_.segmentation.eroding_size, eroded_);
       if (median > 1)
-        cv::medianBlur(eroded, fg, median);
+        binaryMedian(eroded, median, fg);
       else
         eroded.copyTo(fg);
     } else if (median > 1) {
       fg.copyTo(eroded);
-      cv::medianBlur(eroded, fg, median);
+      binaryMedian(eroded, median, fg);
     }
-    cv::findContours(fg, out.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+    tracer_.trace(fg, roi.tl(), out.contours);
   } else {
-    out.contours.clear();
+    tracer_.trace(cv::Mat1b(), {0, 0}, out.contours);  // none; their buffers are kept
   }
   // The manual ignores contours shorter than W*H/contours_factor points; a
   // person seen side-on at 3 m has an outline of about that length, so the
@@ -405,7 +480,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
     if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera)) continue;
-    fillContour(labels_, contour, static_cast<std::uint8_t>(n + 1));
+    filler_.fill(labels_, contour, static_cast<std::uint8_t>(n + 1));
     is_candidate_[static_cast<std::size_t>(i)] = 1;
     candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};
     overlap_[static_cast<std::size_t>(n)].fill(0);
@@ -420,36 +495,37 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   area = area.empty() ? cv::Rect() : cv::Rect(area.x - gapFor(w), area.y - gapFor(w), area.width + 2 * gapFor(w),
                                               area.height + 2 * gapFor(w)) & cv::Rect(0, 0, w, h);
   // One pass: pixels, centroid and overlap with last frame's ids per
-  // candidate. Unlabelled pixels are skipped eight at a time; along a run of
-  // one label the sums stay in registers (integers: the same sums exactly),
-  // and the overlap is counted per run of one previous id.
+  // candidate. Unlabelled pixels are skipped eight at a time; a run of one
+  // label is cut into runs of one previous id, each summed in one tight loop
+  // (integers: the same sums exactly).
   const bool have_previous = previous_map_.size() == depth.size();
   for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
     const auto* d = depth.ptr<std::uint16_t>(v);
     const auto* prev = have_previous ? previous_map_.ptr<std::uint8_t>(v) : nullptr;
     const int end = area.x + area.width;
-    for (int u = nextLabelled(l, area.x, end); u < end; u = nextLabelled(l, u, end)) {
+    for (int u = nextNonZero(l, area.x, end); u < end;) {
       const std::uint8_t label = l[u];
       const auto c = static_cast<std::size_t>(label - 1);
+      const int stop = runEnd(l, u, end, label);
+      // Pixels with a reading, their u sum, and (per sub-run of one previous id) the overlap.
       long long count = 0, sum_u = 0;
-      int prev_id = -1, prev_run = 0;
-      for (; u < end && l[u] == label; ++u) {
-        if (d[u] == 0) continue;
-        ++count;
-        sum_u += u;
-        if (!prev) continue;
-        if (prev[u] != prev_id) {
-          if (prev_id >= 0) overlap_[c][static_cast<std::size_t>(prev_id)] += prev_run;
-          prev_id = prev[u];
-          prev_run = 0;
+      while (u < stop) {
+        const int sub_end = prev ? std::min(stop, runEnd(prev, u, stop, prev[u])) : stop;
+        int sub_count = 0;
+        for (int k = u; k < sub_end; ++k) {
+          const int has = d[k] != 0;
+          sub_count += has;
+          sum_u += has * k;
         }
-        ++prev_run;
+        if (prev) overlap_[c][prev[u]] += sub_count;
+        count += sub_count;
+        u = sub_end;
       }
-      if (prev_id >= 0) overlap_[c][static_cast<std::size_t>(prev_id)] += prev_run;
       candidates_[c].pixels += static_cast<int>(count);
       sum_u_[c] += static_cast<double>(sum_u);
       sum_v_[c] += static_cast<double>(count * v);
+      u = nextNonZero(l, stop, end);
     }
   }
   assignIds(n);
@@ -490,19 +566,33 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     auto* mask = out.user_mask.ptr<std::uint8_t>(v);
     const float ry = rays_.ry(v);
     // Unlabelled pixels are nobody: already zero in the map and the mask.
+    // Along a run of one label the id is one value, so the map and the mask
+    // are plain (vectorised) selects on "has a reading".
     const int end = area.x + area.width;
-    for (int u = nextLabelled(l, area.x, end); u < end; u = nextLabelled(l, u + 1, end)) {
-      const auto id = d[u] != 0 ? static_cast<std::uint8_t>(id_of_label_[l[u]]) : std::uint8_t{0};
-      map[u] = id;
-      const bool user = id != 0 && id == tracked_id;
-      mask[u] = user ? 255 : 0;
-      if (user) {
-        ++out.user_pixels;
-        const float z = d[u] * 0.001f;
-        out.points.emplace_back(rays_.rx(u) * z, ry * z, z);
+    for (int u = nextNonZero(l, area.x, end); u < end;) {
+      const int stop = runEnd(l, u, end, l[u]);
+      const auto id = static_cast<std::uint8_t>(id_of_label_[l[u]]);
+      if (id != 0) {
+        for (int k = u; k < stop; ++k) map[k] = d[k] != 0 ? id : std::uint8_t{0};
+        if (id == tracked_id) {
+          for (int k = u; k < stop; ++k) mask[k] = d[k] != 0 ? 255 : 0;
+          // Sized first, then written through a pointer: no capacity check per point.
+          int readings = 0;
+          for (int k = u; k < stop; ++k) readings += d[k] != 0;
+          const std::size_t first = out.points.size();
+          out.points.resize(first + static_cast<std::size_t>(readings));  // within the reserve
+          Eigen::Vector3f* point = out.points.data() + first;
+          for (int k = u; k < stop; ++k) {
+            if (d[k] == 0) continue;
+            const float z = d[k] * 0.001f;
+            *point++ = {rays_.rx(k) * z, ry * z, z};
+          }
+        }
       }
+      u = nextNonZero(l, stop, end);
     }
   }
+  out.user_pixels = static_cast<int>(out.points.size());
   out.user_map.copyTo(previous_map_);
   if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
 }
