@@ -213,8 +213,8 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     // Walking away, the back to the camera, lies beyond the yaw's limits
     // (a model free to turn round flips front for back on still people):
     // the pull goes to the nearest limit, side-on, where at least the hands'
-    // left and right are not told the wrong way round (measured: better
-    // than no pull on the turn, walk and demo clips).
+    // left and right are not told the wrong way round (measured against no
+    // pull there: better on synthetic:turn and demo, worse on walk).
     const Dof& yaw = kin.dof(yaw_dof_);
     problem.heading = std::clamp(std::atan2(-state_.walk.x(), -state_.walk.y()) * kDegreesPerRadian, yaw.min, yaw.max);
     problem.heading_weight = kHeadingWeight;
