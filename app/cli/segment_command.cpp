@@ -38,8 +38,6 @@ void addCommandSegment(CLI::App& app) {
       if (frame.depth.cols != camera.width || frame.depth.rows != camera.height)
         camera = camera.scaled(frame.depth.cols, frame.depth.rows);
       segmenter.process(frame.depth, camera, segment);
-      if (segment.floor.found)
-        std::printf("floor n=(%.3f %.3f %.3f) d=%.3f\n", segment.floor.normal.x(), segment.floor.normal.y(), segment.floor.normal.z(), segment.floor.d);
       for (const char* kind : {"mask", "usermap", "foreground"}) {
         std::snprintf(name, sizeof name, "%s_%06lld.png", kind, static_cast<long long>(frame.index));
         const std::string path = (std::filesystem::path(*out) / name).string();
