@@ -77,6 +77,35 @@ double PoseProblem::energy(const PoseVector& pose) const {
 
 namespace {
 
+// Line search on dof i: step, reverse when the energy does not drop, halve
+// after both directions failed; stays inside [min, max]. `energy` is the
+// current pose's and follows the accepted steps; `evaluate` gives a trial's.
+template <class Evaluate>
+void lineSearch(PoseVector& pose, int i, double min, double max, double step, int max_steps, double& energy,
+                Evaluate&& evaluate) {
+  double h = step;
+  int failures = 0;
+  for (int k = 0; k < max_steps; ++k) {
+    const double x = pose[i];
+    const double candidate = std::clamp(x + h, min, max);
+    if (candidate != x) {
+      pose[i] = candidate;
+      const double e = evaluate(pose);
+      if (e < energy) {
+        energy = e;
+        failures = 0;
+        continue;
+      }
+      pose[i] = x;
+    }
+    h = -h;
+    if (++failures == 2) {
+      h *= 0.5;
+      failures = 0;
+    }
+  }
+}
+
 // CCD's energy, kept up to date dof by dof. A dof of joint J moves only J's
 // subtree, and moves it rigidly with J's frame: the subtree's positions and
 // tips are cached in J's frame, so a trial value costs J's own rotation and
@@ -97,33 +126,14 @@ class CcdEnergy {
   }
   double total() const { return total_; }
 
-  // Line search on one rotation or translation dof: step, reverse when the
-  // energy does not drop, halve after both directions failed; stays inside
-  // [min, max].
+  // The line search on one rotation or translation dof, trials through the
+  // subtree cache.
   void lineSearch(PoseVector& pose, int i, double min, double max, double step, int max_steps) {
     begin(pose, i);
-    double h = step;
-    int failures = 0;
-    for (int k = 0; k < max_steps; ++k) {
-      const double x = pose[i];
-      const double candidate = std::clamp(x + h, min, max);
-      if (candidate != x) {
-        pose[i] = candidate;
-        const double e = trial(pose, i);
-        if (e < total_) {
-          accept(e);
-          failures = 0;
-          continue;
-        }
-        pose[i] = x;
-      }
-      h = -h;
-      if (++failures == 2) {
-        h *= 0.5;
-        failures = 0;
-      }
-    }
-    end(pose, i);
+    const double start = pose[i];
+    opensf::lineSearch(pose, i, min, max, step, max_steps, total_,
+                       [&](const PoseVector& trial_pose) { return trial(trial_pose, i); });
+    if (pose[i] != start) end(pose, i);
   }
 
  private:
@@ -160,7 +170,6 @@ class CcdEnergy {
       local_frame_[s] = to_local * posed_.frame[k];
       fixed_ -= joint_energy_[k];
     }
-    dirty_ = false;
   }
   // The energy with pose[i] changed.
   double trial(const PoseVector& pose, int i) {
@@ -171,10 +180,6 @@ class CcdEnergy {
       e += problem_.jointEnergy(sub[s], trial_origin_ + trial_frame_ * local_position_[s],
                                 trial_origin_ + trial_frame_ * local_tip_[s]);
     return e;
-  }
-  void accept(double e) {
-    total_ = e;
-    dirty_ = true;
   }
   // Joint J's origin and frame with pose[i] as it is now.
   void place(const PoseVector& pose, int i) {
@@ -192,7 +197,6 @@ class CcdEnergy {
   }
   // Writes the accepted placement back into the posed joints.
   void end(const PoseVector& pose, int i) {
-    if (!dirty_) return;
     place(pose, i);
     const std::vector<int>& sub = kin_.subtree(joint_);
     for (std::size_t s = 0; s < sub.size(); ++s) {
@@ -215,38 +219,11 @@ class CcdEnergy {
   Eigen::Vector3d origin_;
   Eigen::Matrix3d before_, after_;
   double fixed_ = 0;  // the energy of everything the dof does not move
-  bool dirty_ = false;
   Eigen::Vector3d trial_origin_;
   Eigen::Matrix3d trial_frame_;
   std::vector<Eigen::Vector3d> local_position_, local_tip_;
   std::vector<Eigen::Matrix3d> local_frame_;
 };
-
-// The size scales every bone: a plain line search on the whole energy.
-void sizeLineSearch(const PoseProblem& problem, PoseVector& pose, int max_steps, double& energy) {
-  const int i = problem.kinematics().sizeIndex();
-  double h = 0.02;
-  int failures = 0;
-  for (int k = 0; k < max_steps; ++k) {
-    const double x = pose[i];
-    const double candidate = std::clamp(x + h, SkeletonKinematics::kMinSize, SkeletonKinematics::kMaxSize);
-    if (candidate != x) {
-      pose[i] = candidate;
-      const double e = problem.energy(pose);
-      if (e < energy) {
-        energy = e;
-        failures = 0;
-        continue;
-      }
-      pose[i] = x;
-    }
-    h = -h;
-    if (++failures == 2) {
-      h *= 0.5;
-      failures = 0;
-    }
-  }
-}
 
 }  // namespace
 
@@ -266,7 +243,10 @@ MinimiserReport minimiseCcd(const PoseProblem& problem, PoseVector& pose, int ma
     }
   }
   double e = energy.total();
-  if (problem.optimise_size) sizeLineSearch(problem, pose, max_line_steps, e);
+  // The size scales every bone: a trial is a whole forward pass.
+  if (problem.optimise_size)
+    lineSearch(pose, kin.sizeIndex(), SkeletonKinematics::kMinSize, SkeletonKinematics::kMaxSize, 0.02, max_line_steps,
+               e, [&](const PoseVector& p) { return problem.energy(p); });
   return {e, 1};
 }
 
