@@ -12,6 +12,7 @@ add_executable(opensf
   cli/eval_command.cpp
   cli/bench_command.cpp
   cli/allocation_counter.cpp
+  cli/stage_allocations.cpp
 )
 target_include_directories(opensf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(opensf PRIVATE opensf_core opensf::cli11 opensf_warnings)

@@ -37,7 +37,7 @@ gtest_discover_tests(opensf_tests DISCOVERY_TIMEOUT 60)
 # interposes malloc (the CLI's counter) for everything it runs; it skips under
 # the sanitizers, which own malloc.
 add_executable(opensf_alloc_tests test_allocations.cpp test_support.cpp
-  ${PROJECT_SOURCE_DIR}/app/cli/allocation_counter.cpp)
+  ${PROJECT_SOURCE_DIR}/app/cli/allocation_counter.cpp ${PROJECT_SOURCE_DIR}/app/cli/stage_allocations.cpp)
 target_include_directories(opensf_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(opensf_alloc_tests PRIVATE opensf_core GTest::gtest_main opensf_warnings)
 target_compile_definitions(opensf_alloc_tests PRIVATE OPENSF_SHARED_DIR="${OPENSF_SHARED_DIR}")

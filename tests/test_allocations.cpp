@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/allocation_counter.h"
+#include "cli/stage_allocations.h"
 #include "core/io/depth_png.h"
 #include "core/pipeline/param_set.h"
 #include "core/pipeline/pipeline.h"
@@ -20,57 +21,14 @@
 namespace opensf {
 namespace {
 
-// The four stages as Pipeline::process runs them, each counted apart.
-class Stages {
- public:
-  explicit Stages(const ParamSet& params)
-      : segmenter_({params.background, params.segmentation}),
-        geodesic_({params.geodesic}),
-        detector_(params.features),
-        tracker_(params.tracking) {}
-
-  // Allocations of segmentation, geodesic, features and tracking on this frame.
-  std::array<std::uint64_t, 4> process(const cv::Mat1w& depth, const CameraIntrinsics& camera) {
-    std::array<std::uint64_t, 4> counts{};
-    std::uint64_t before = cli::threadAllocations();
-    const auto lap = [&](std::size_t k) {
-      const std::uint64_t now = cli::threadAllocations();
-      counts[k] = now - before;
-      before = now;
-    };
-    segmenter_.process(depth, camera, segment_);
-    lap(0);
-    geodesic_.process(depth, segment_.user_mask, segment_.centroid, camera, map_);
-    lap(1);
-    detector_.process(map_, features_);
-    lap(2);
-    tracker_.process(features_, camera, tracks_);
-    lap(3);
-    return counts;
-  }
-  const UserSegment& segment() const { return segment_; }
-  const FeatureSet& features() const { return features_; }
-
- private:
-  Segmenter segmenter_;
-  GeodesicMapper geodesic_;
-  FeatureDetector detector_;
-  FeatureTracker tracker_;
-  UserSegment segment_;
-  GeodesicMap map_;
-  FeatureSet features_;
-  std::vector<Track> tracks_;
-};
-
 // Plays `frames` `rounds` times; the first `warmup` rounds are not counted.
 // Returns the allocations per stage over the counted rounds.
-std::array<std::uint64_t, 4> countSteadyState(Stages& stages, const std::vector<cv::Mat1w>& frames,
-                                              const CameraIntrinsics& camera, int warmup, int rounds,
-                                              int* frames_with_user = nullptr) {
+std::array<std::uint64_t, 4> countSteadyState(cli::StageAllocations& stages, const std::vector<cv::Mat1w>& frames,
+                                              int warmup, int rounds, int* frames_with_user = nullptr) {
   std::array<std::uint64_t, 4> total{};
   for (int round = 0; round < rounds; ++round)
     for (std::size_t i = 0; i < frames.size(); ++i) {
-      const auto counts = stages.process(frames[i], camera);
+      const auto counts = stages.process(frames[i]);
       if (round < warmup) continue;
       for (std::size_t k = 0; k < 4; ++k) {
         if (counts[k] > 0 && total[k] == 0) ADD_FAILURE() << "stage " << k << " allocated on frame " << i << " of round " << round;
@@ -106,10 +64,10 @@ TEST(SteadyState, RealFramesAllocateNothing) {
     SCOPED_TRACE("background.method " + method);
     ParamSet params;
     params.background.method = method;
-    Stages stages(params);
-    stages.process(cv::Mat1w(480, 640, std::uint16_t{0}), camera);  // background-removed frames: an empty background
+    cli::StageAllocations stages(params, camera);
+    stages.process(cv::Mat1w(480, 640, std::uint16_t{0}));  // background-removed frames: an empty background
     int with_user = 0;
-    const auto counts = countSteadyState(stages, frames, camera, 20, 30, &with_user);
+    const auto counts = countSteadyState(stages, frames, 20, 30, &with_user);
     EXPECT_GT(with_user, 0);
     EXPECT_EQ(counts[0], 0u) << "segmentation";
     EXPECT_EQ(counts[1], 0u) << "geodesic map";
@@ -127,9 +85,9 @@ TEST(SteadyState, SyntheticClipAllocatesNothing) {
   Frame frame;
   while (source->read(frame)) frames.push_back(frame.depth.clone());
   ASSERT_GT(frames.size(), 100u);
-  Stages stages(params);
+  cli::StageAllocations stages(params, source->info().intrinsics);
   int with_user = 0;
-  const auto counts = countSteadyState(stages, frames, source->info().intrinsics, 1, 2, &with_user);
+  const auto counts = countSteadyState(stages, frames, 1, 2, &with_user);
   EXPECT_GT(with_user, 100);
   EXPECT_EQ(counts[0], 0u) << "segmentation";
   EXPECT_EQ(counts[1], 0u) << "geodesic map";

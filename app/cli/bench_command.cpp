@@ -16,6 +16,7 @@
 
 #include "cli/allocation_counter.h"
 #include "cli/cli_common.h"
+#include "cli/stage_allocations.h"
 #include "core/pipeline/pipeline.h"
 #include "core/sources/source_factory.h"
 #include "core/util/error.h"
@@ -49,51 +50,6 @@ struct StageSamples {
   const char* what;
   std::vector<double> ms;
   std::vector<double> allocations;  // per frame; empty when not split
-};
-
-// The pipeline's stages run one by one on the same frames, for their
-// allocation counts (Pipeline::process has no per-stage hook).
-class StageAllocations {
- public:
-  StageAllocations(const ParamSet& params, const CameraIntrinsics& camera)
-      : camera_(camera),
-        segmenter_({params.background, params.segmentation}),
-        geodesic_({params.geodesic}),
-        detector_(params.features),
-        tracker_(params.tracking) {}
-
-  // Allocations of segmentation, geodesic, features, tracking for this frame.
-  std::array<std::uint64_t, 4> process(const cv::Mat1w& depth) {
-    if (!depth.empty() && (depth.cols != camera_.width || depth.rows != camera_.height))
-      camera_ = camera_.scaled(depth.cols, depth.rows);
-    std::array<std::uint64_t, 4> counts{};
-    std::uint64_t before = threadAllocations();
-    const auto lap = [&](std::size_t k) {
-      const std::uint64_t now = threadAllocations();
-      counts[k] = now - before;
-      before = now;
-    };
-    segmenter_.process(depth, camera_, segment_);
-    lap(0);
-    geodesic_.process(depth, segment_.user_mask, segment_.centroid, camera_, map_);
-    lap(1);
-    detector_.process(map_, features_);
-    lap(2);
-    tracker_.process(features_, camera_, tracks_);
-    lap(3);
-    return counts;
-  }
-
- private:
-  CameraIntrinsics camera_;
-  Segmenter segmenter_;
-  GeodesicMapper geodesic_;
-  FeatureDetector detector_;
-  FeatureTracker tracker_;
-  UserSegment segment_;
-  GeodesicMap map_;
-  FeatureSet features_;
-  std::vector<Track> tracks_;
 };
 
 double peakResidentMiB() {
