@@ -9,6 +9,7 @@
 #include "core/fitting/pose_problem.h"
 #include "core/fitting/skeleton_fitter.h"
 #include "core/fitting/skeleton_model.h"
+#include "core/fitting/track_classifier.h"
 #include "core/io/depth_png.h"
 #include "core/params/param_table.h"
 #include "core/pipeline/pipeline.h"
@@ -430,8 +431,8 @@ TEST(SkeletonFitting, APersonWhoLeavesAndComesBackIsPickedUpAgain) {
   ASSERT_TRUE(r.skeleton.fitted);
   EXPECT_EQ(r.skeleton.find("head")->state, JointState::Tracked);
   EXPECT_LT((r.skeleton.find("head")->position - truthOf(r, "head")->position).norm(), 0.10f);
-  // Known bug, not asserted: after this re-entry the hands come out wrong
-  // (one inferred 0.6 m off, one tracked 1.4 m off). See docs/fitting.md.
+  // Known bug, not asserted: after this re-entry the hands come out swapped
+  // (each about 1.4 m off). See docs/fitting.md.
 }
 
 TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
@@ -494,6 +495,85 @@ TEST(SkeletonFitting, WalkingSideOnTheNearHandIsTheRightOne) {
     const JointScore hand = joint("right_hand");
     EXPECT_LT(hand.medianError(), 0.08);
     EXPECT_GT(depth_gap / fitted, 0.15);
+  }
+}
+
+// Hand-made tracks for the classifier: a person facing the camera at 2.5 m,
+// torso at the origin's x; the person's right is the image's left (-x).
+Track handTrack(int id, float x, float y, float geodesic) {
+  Track t;
+  t.id = id;
+  t.age = 30;
+  t.geodesic = geodesic;
+  t.position = {x, y, 2.5f};
+  t.relative = {x, y, 0};
+  return t;
+}
+
+TrackLabels classifyHands(const std::vector<Track>& tracks, TrackLabels labels) {
+  FeatureSet features;
+  features.has_torso = true;
+  features.torso = {0, 0, 2.5f};
+  TrackClassifier classifier;
+  classifier.setParams({});
+  const std::vector<FeatureRole> roles = {FeatureRole::LeftHand, FeatureRole::RightHand};
+  classifier.classify(roles, features, tracks, 1.0, Eigen::Vector3d(0, 0, -1), labels);
+  return labels;
+}
+
+FeatureRole roleOf(const TrackLabels& labels, int id) {
+  for (const auto& [track, role] : labels)
+    if (track == id) return role;
+  return FeatureRole::None;
+}
+
+// A label given while the hands were crossed sits on the other hand once
+// they part (synthetic:cross_arms, frame 200): it gives way to the free hand
+// waiting on its side. Crossed hands with no free hand keep their labels.
+TEST(TrackClassification, AHandLabelAcrossTheBodyGivesWayToTheHandOnItsSide) {
+  const Track left_hand_labelled_right = handTrack(1, 0.25f, 0.2f, 1.0f);
+  const Track free_right_hand = handTrack(2, -0.25f, 0.2f, 1.0f);
+  const TrackLabels before = {{1, FeatureRole::RightHand}};
+  const TrackLabels after = classifyHands({left_hand_labelled_right, free_right_hand}, before);
+  EXPECT_EQ(roleOf(after, 2), FeatureRole::RightHand);
+  EXPECT_EQ(roleOf(after, 1), FeatureRole::LeftHand);
+
+  const TrackLabels crossed = {{1, FeatureRole::RightHand}, {2, FeatureRole::LeftHand}};
+  EXPECT_EQ(classifyHands({left_hand_labelled_right, free_right_hand}, crossed), crossed);
+  // Across by less than the margin (hands together in front): kept.
+  EXPECT_EQ(roleOf(classifyHands({handTrack(1, 0.05f, 0.2f, 1.0f), free_right_hand}, before), 1),
+            FeatureRole::RightHand);
+}
+
+// A label on the shoulder's bump (taken while the hand lay against the body)
+// gives way to a free track on the same side much farther along the body:
+// the hand hanging free. A track only a little farther does not take it.
+TEST(TrackClassification, AHandLabelGivesWayToAFreeTrackMuchFartherAlongTheBody) {
+  const Track shoulder = handTrack(1, 0.2f, -0.45f, 0.66f);
+  const TrackLabels before = {{1, FeatureRole::LeftHand}};
+  EXPECT_EQ(roleOf(classifyHands({shoulder, handTrack(2, 0.28f, 0.25f, 1.1f)}, before), 2), FeatureRole::LeftHand);
+  EXPECT_EQ(classifyHands({shoulder, handTrack(2, 0.28f, 0.25f, 0.8f)}, before), before);
+}
+
+// After the arms uncross (synthetic:cross_arms from frame 215 on, arms hanging):
+// both hands on their own side again. Before the hand-over the right hand
+// was 54 cm off and the left 64 cm.
+TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
+  auto source = openSource("synthetic:cross_arms", ParamSet{});
+  Pipeline pipeline(ParamSet{}, source->info().intrinsics);
+  JointScorer scorer;
+  Frame frame;
+  FrameResult r;
+  while (source->read(frame)) {
+    pipeline.process(frame, r);
+    if (r.index >= 215) scorer.add(r.index, r.skeleton, *r.truth);
+  }
+  const EvalSummary e = scorer.summary();
+  for (const auto& j : e.joints) {
+    if (j.name != "left_hand" && j.name != "right_hand") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 10);
+    EXPECT_LT(j.medianError(), 0.06);
   }
 }
 

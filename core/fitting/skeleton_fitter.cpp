@@ -34,24 +34,30 @@ Eigen::Vector3d behindSurface(const Eigen::Vector3f& surface, double depth) {
   return n > 0 ? p + p / n * depth : p;
 }
 
-// The user's surface point seen through the pixel of `joint`: the median
-// depth of the user's pixels in a 5x5 window there; false off the body.
-bool surfaceUnder(const FitInput& in, const Eigen::Vector3d& joint, Eigen::Vector3f& surface) {
+// The body surface seen through the pixel of `joint`: a depth quantile of
+// the user's pixels in a window of half-size `half_m` metres (at least 2
+// pixels) there; false off the body.
+bool surfaceUnder(const FitInput& in, const Eigen::Vector3d& joint, double half_m, double quantile,
+                  Eigen::Vector3f& surface) {
   if (joint.z() <= 0 || in.depth.empty() || in.segment.user_mask.empty()) return false;
   const Eigen::Vector2f px = in.camera.project(joint.cast<float>());
   const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
-  std::array<std::uint16_t, 25> window;
+  constexpr int kSide = 9;  // samples per side of the window, at most
+  const int half = std::max(2, static_cast<int>(half_m * in.camera.fx / joint.z()));
+  const int step = std::max(1, (2 * half + kSide - 1) / kSide);
+  std::array<std::uint16_t, kSide * kSide> window;
   int n = 0;
-  for (int y = v - 2; y <= v + 2; ++y) {
+  for (int y = v - half; y <= v + half && n < kSide * kSide; y += step) {
     if (y < 0 || y >= in.depth.rows) continue;
-    for (int x = u - 2; x <= u + 2; ++x) {
+    for (int x = u - half; x <= u + half && n < kSide * kSide; x += step) {
       if (x < 0 || x >= in.depth.cols || !in.segment.user_mask(y, x) || !in.depth(y, x)) continue;
       window[n++] = in.depth(y, x);
     }
   }
   if (n < 5) return false;
-  std::nth_element(window.begin(), window.begin() + n / 2, window.begin() + n);
-  surface = in.camera.backProject(px.x(), px.y(), window[n / 2] * 0.001f);
+  const int k = std::min(n - 1, static_cast<int>(n * quantile));
+  std::nth_element(window.begin(), window.begin() + k, window.begin() + n);
+  surface = in.camera.backProject(px.x(), px.y(), window[k] * 0.001f);
   return true;
 }
 
@@ -160,8 +166,13 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
       case JointEnergy::BodyCloud:
         // The body surface under the joint's projection (behind it the
         // joint): nearest neighbours would pull a torso joint sideways to
-        // an arm hanging close by.
-        if (def.energy == JointEnergy::BodyCloud && surfaceUnder(in, posed.position[j], found)) {
+        // an arm hanging close by. The far quartile, and for the root a
+        // window over its whole body part: an arm swinging or crossed in
+        // front must not drag the torso toward the camera (measured: 8.1 ->
+        // 6.4 cm over all clips, with the hand labels' hand-over; the wide
+        // window on the shoulders too did worse).
+        if (def.energy == JointEnergy::BodyCloud &&
+            surfaceUnder(in, posed.position[j], j == 0 ? def.radius * size : 0.0, 0.75, found)) {
           t = {true, false, behindSurface(found, def.radius * size), kCloudWeight};
           evidence_[j] = Evidence::Measured;
           break;

@@ -29,6 +29,11 @@ const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks
 }
 
 constexpr double kGeometricHeadReach = 2.5;
+// A hand this far across the body (metres, reference size) is on the wrong side.
+constexpr double kClearlyAcross = 0.12;
+// A free track this much farther from the centre along the body (metres,
+// reference size) is the hand rather than the labelled one.
+constexpr double kClearlyFarther = 0.25;
 
 bool isLeft(FeatureRole r) { return r == FeatureRole::LeftHand || r == FeatureRole::LeftFoot; }
 
@@ -76,21 +81,43 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const Eigen::Vector3d torso = features.torso.cast<double>();
   const Eigen::Vector3d up = head ? (head->position.cast<double>() - torso) : Eigen::Vector3d(0, -1, 0);
   const Eigen::Vector3d right = facing.cross(up);
-  const auto sideMatches = [&](FeatureRole role, const Track& t) {
-    const double s = (t.position.cast<double>() - torso).dot(right);
-    return isLeft(role) ? s < 0 : s > 0;
+  const double unit = right.norm();
+  // How far a track lies on `role`'s side of the body (metres; negative: across).
+  const auto sideOf = [&](FeatureRole role, const Track& t) {
+    const double s = unit > 0 ? (t.position.cast<double>() - torso).dot(right) / unit : 0.0;
+    return isLeft(role) ? -s : s;
   };
+  const auto sideMatches = [&](FeatureRole role, const Track& t) { return sideOf(role, t) > 0; };
+  const auto handCandidate = [&](FeatureRole role, const Track& t) {
+    return free(t) && t.age >= c.hand_min_lifetime && t.relative.y() <= c.hand_torso_height_tolerance &&
+           sideMatches(role, t) &&
+           (params_.by_motion ? t.summed_speed >= c.hand_min_summed_rel_mean_speed : t.geodesic >= limb_geodesic);
+  };
+
+  // A hand label can sit on the wrong track: given while the hands were
+  // crossed (or side-on) it is on the other hand once they part; given to a
+  // shoulder's bump while the hand lay against the body, it stays there once
+  // the hand hangs free. A label gives way to a free, qualifying track on its
+  // side when its own track is clearly across the body, or much nearer the
+  // centre along the body. Crossed hands keep theirs: no free hand waits.
+  const double across = kClearlyAcross * size;
+  const double farther = kClearlyFarther * size;
+  for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
+    const Track* held = trackOf(labels, tracks, role);
+    if (!held || held->state != TrackState::Measured) continue;
+    const bool held_across = sideOf(role, *held) < -across;
+    const bool better_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
+      if (!handCandidate(role, t)) return false;
+      return (held_across && sideOf(role, t) > across) || t.geodesic > held->geodesic + farther;
+    });
+    if (better_waits) std::erase_if(labels, [&](const auto& l) { return l.second == role; });
+  }
 
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     if (!wants(role) || (head_role && !head)) continue;  // hands wait for the head
     const Track* best = nullptr;
-    for (const auto& t : tracks) {
-      if (!free(t) || t.age < c.hand_min_lifetime) continue;
-      if (t.relative.y() > c.hand_torso_height_tolerance) continue;
-      if (!sideMatches(role, t)) continue;
-      if (params_.by_motion ? t.summed_speed < c.hand_min_summed_rel_mean_speed : t.geodesic < limb_geodesic) continue;
-      if (!best || t.geodesic > best->geodesic) best = &t;
-    }
+    for (const auto& t : tracks)
+      if (handCandidate(role, t) && (!best || t.geodesic > best->geodesic)) best = &t;
     if (best) labels.emplace_back(best->id, role);
   }
 
