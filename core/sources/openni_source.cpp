@@ -1,7 +1,9 @@
 #include "core/sources/openni_source.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 #include <OpenNI.h>
 #include <opencv2/imgproc.hpp>
@@ -93,12 +95,20 @@ class OpenNIStreams {
       recorder.stop();
       recorder.destroy();
     }
+    bool stopped = false;
     for (auto* s : {&color, &depth}) {
       if (s->isValid()) {
         s->stop();
-        s->destroy();
+        stopped = true;
       }
     }
+    // Debian's Dummy driver (OpenNI2 2.2) stops a stream by clearing a flag
+    // and never joins its thread, which wakes up to a freed stream if it is
+    // destroyed at once (a crash, seen in Release builds). Two frame periods
+    // let the thread see the flag and end.
+    if (stopped) std::this_thread::sleep_for(std::chrono::milliseconds(70));
+    for (auto* s : {&color, &depth})
+      if (s->isValid()) s->destroy();
     if (device.isValid()) device.close();
   }
 
