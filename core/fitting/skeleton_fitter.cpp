@@ -193,6 +193,8 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   out.model = model_->name;
   out.fitted = false;
   out.labels.clear();
+  out.verdicts.clear();
+  out.pose.clear();
   out.energy = 0;
   out.iterations = 0;
   out.joints = unfitted_joints_;  // names and bones; assigning reuses the storage
@@ -231,7 +233,8 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     problem.heading_weight = kHeadingWeight;
   }
   const double size = state_.pose[kin.sizeIndex()];
-  classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels);
+  classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels,
+                        &out.verdicts);
 
   nearest_.setCloud(in.depth, in.segment.user_mask, in.segment.user_pixels, in.camera);
   for (const auto& j : joints) {
@@ -318,6 +321,7 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
     ++o;
   }
   for (const auto& [id, role] : state_.labels) out.labels.push_back({id, featureRoleName(role)});
+  out.pose.assign(state_.pose.data(), state_.pose.data() + state_.pose.size());  // reuses the storage
   out.size = static_cast<float>(state_.pose[kinematics_->sizeIndex()]);
   out.fitted = true;
 }

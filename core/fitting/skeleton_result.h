@@ -1,13 +1,18 @@
 #pragma once
 // What the skeleton fitter produced for one frame, as a value: the joints of
 // the chosen model in its own order (bones are joint -> parent), each with a
-// state and a confidence as NiTE and the Kinect SDK report them, and the
-// label the classifier gave each feature track.
+// state and a confidence as NiTE and the Kinect SDK report them, the label
+// the classifier gave each feature track, and why each track got its label or
+// none (the verdicts).
+#include <array>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+
+#include "core/fitting/skeleton_model.h"
 
 namespace opensf {
 
@@ -40,11 +45,75 @@ struct TrackLabel {
   std::string_view label;      // a joint name ("head", "left_hand", ...)
 };
 
+// What decided a track's role this frame, per role the classifier looked
+// for, in the order of its checks: the later a reason in this list, the
+// further the track got (NotChecked first, Chosen last). Numbers, not text:
+// the workbench formats them.
+enum class VerdictReason : std::uint8_t {
+  NotChecked,        // the model has no such role
+  RoleTaken,         // another track holds the role (other)
+  NoTorso,           // no torso this frame: nothing is classified
+  LabelledOther,     // this track already holds another role
+  Extrapolated,      // not measured this frame
+  WaitsForHead,      // hands wait for the head
+  TooYoung,          // value: age, limit: the role's min lifetime (frames)
+  TooFast,           // head: value: mean speed, limit: the max (m/frame)
+  NotAboveTorso,     // head: value: height above the torso (m, <= 0)
+  TooFarXZ,          // head: value: XZ distance to the torso, limit: the max (m)
+  TooLow,            // hand/end: value: metres below the torso, limit: the tolerance
+  NotBelowTorso,     // foot: value: metres below the torso, limit: the tolerance
+  WrongSide,         // value: metres toward the person's right across the body (<0: left)
+  NearCentre,        // geometric rule: value: geodesic distance (m), limit: the minimum (scaled)
+  TooSlow,           // motion rule: value: summed speed, limit: the minimum
+  TooSlowNow,        // end, motion rule: value: speed, limit: the minimum (m/frame)
+  Outranked,         // qualified, another track (other) ranked first; value: this one's, limit: the winner's
+  Kept,              // labelled on an earlier frame: a label stays until its track is lost
+  Chosen,            // qualified and ranked first; value: the ranking quantity, limit: the rule's
+};
+
+// How the qualifying tracks are ranked for a role.
+enum class VerdictRanking : std::uint8_t {
+  None,
+  HighestAboveTorso,  // head, motion rule: value = height above the torso; limit = max XZ distance
+  NearestInXZ,        // head, geometric rule: value = XZ distance; limit = max XZ distance
+  FarthestAlongBody,  // hands, end: value = geodesic distance; limit = the minimum
+  Lowest,             // feet: value = metres below the torso; limit = the tolerance
+};
+
+struct RoleCheck {
+  VerdictReason reason = VerdictReason::NotChecked;
+  VerdictRanking ranking = VerdictRanking::None;  // for Outranked and Chosen
+  float value = 0;
+  float limit = 0;
+  int other = -1;  // the track that holds the role or ranked first
+};
+
+constexpr int kFeatureRoleCount = static_cast<int>(FeatureRole::Effector) + 1;
+
+struct TrackVerdict {
+  int track_id = 0;
+  FeatureRole role = FeatureRole::None;         // its label after this frame
+  std::array<RoleCheck, kFeatureRoleCount> checks{};  // indexed by FeatureRole
+
+  const RoleCheck& check(FeatureRole r) const { return checks[static_cast<std::size_t>(r)]; }
+  // The role whose check explains the verdict: its own when labelled, else
+  // the role it came closest to (the latest reason; the first such role).
+  FeatureRole summaryRole() const {
+    if (role != FeatureRole::None) return role;
+    FeatureRole best = FeatureRole::None;
+    for (int r = 1; r < kFeatureRoleCount; ++r)
+      if (checks[static_cast<std::size_t>(r)].reason > check(best).reason) best = static_cast<FeatureRole>(r);
+    return best;
+  }
+};
+
 struct SkeletonResult {
   std::string_view model;      // "upper", "lower", "full", "simple", "manipulator"
   bool fitted = false;         // false until the fitter engaged on a user
   std::vector<SkeletonJoint> joints;  // the model's joints, always all of them
   std::vector<TrackLabel> labels;     // classified tracks this frame
+  std::vector<TrackVerdict> verdicts;  // one per track of the frame, in its order
+  std::vector<double> pose;    // the fitted pose (SkeletonKinematics' order, size last); empty unfitted
   float size = 1;              // overall scale of the skeleton (1 = reference body)
   float energy = 0;            // the minimiser's final energy
   int iterations = 0;          // minimiser iterations spent this frame
@@ -52,6 +121,11 @@ struct SkeletonResult {
   const SkeletonJoint* find(std::string_view name) const {
     for (const auto& j : joints)
       if (j.name == name) return &j;
+    return nullptr;
+  }
+  const TrackVerdict* verdictOf(int track_id) const {
+    for (const auto& v : verdicts)
+      if (v.track_id == track_id) return &v;
     return nullptr;
   }
   std::string_view labelOf(int track_id) const {

@@ -37,22 +37,98 @@ constexpr double kClearlyFarther = 0.25;
 
 bool isLeft(FeatureRole r) { return r == FeatureRole::LeftHand || r == FeatureRole::LeftFoot; }
 
+// Writes down, per track and role, the check that decided (the verdicts),
+// as the rules below run; without a verdict vector it only answers.
+class Verdicts {
+ public:
+  Verdicts(std::vector<TrackVerdict>* out, const std::vector<Track>& tracks) : out_(out), tracks_(tracks) {
+    if (!out_) return;
+    out_->resize(tracks.size());  // reuses the vector's storage frame to frame
+    for (std::size_t i = 0; i < tracks.size(); ++i) (*out_)[i] = {.track_id = tracks[i].id};
+  }
+  void set(const Track& t, FeatureRole role, VerdictReason reason, double value = 0, double limit = 0,
+           int other = -1) {
+    if (out_) at(t, role) = {reason, VerdictRanking::None, static_cast<float>(value), static_cast<float>(limit), other};
+  }
+  // Records `reason` when `failed`; returns `failed`.
+  bool fails(const Track& t, FeatureRole role, bool failed, VerdictReason reason, double value = 0, double limit = 0) {
+    if (failed) set(t, role, reason, value, limit);
+    return failed;
+  }
+  void setAll(FeatureRole role, VerdictReason reason, int other = -1) {
+    for (const auto& t : tracks_) set(t, role, reason, 0, 0, other);
+  }
+  // A track that passed every check, with the quantity it is ranked by.
+  void qualified(const Track& t, FeatureRole role, VerdictRanking ranking, double value, double limit) {
+    if (out_) at(t, role) = {VerdictReason::Outranked, ranking, static_cast<float>(value), static_cast<float>(limit)};
+  }
+  // The ranking's winner: Chosen; the other qualified tracks name it.
+  void ranked(FeatureRole role, const Track* best) {
+    if (!out_ || !best) return;
+    const RoleCheck winner = at(*best, role);
+    for (const auto& t : tracks_) {
+      RoleCheck& c = at(t, role);
+      if (c.reason != VerdictReason::Outranked) continue;
+      if (&t == best) {
+        c.reason = VerdictReason::Chosen;
+      } else {
+        c.limit = winner.value;
+        c.other = best->id;
+      }
+    }
+  }
+  void finish(const TrackLabels& labels) {
+    if (!out_) return;
+    for (TrackVerdict& v : *out_)
+      for (const auto& [id, role] : labels)
+        if (id == v.track_id) v.role = role;
+  }
+
+ private:
+  RoleCheck& at(const Track& t, FeatureRole role) {
+    return (*out_)[static_cast<std::size_t>(&t - tracks_.data())].checks[static_cast<std::size_t>(role)];
+  }
+  std::vector<TrackVerdict>* out_;
+  const std::vector<Track>& tracks_;
+};
+
 }  // namespace
 
 void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                                const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
-                               TrackLabels& labels) const {
+                               TrackLabels& labels, std::vector<TrackVerdict>* verdicts) const {
   // A label stays until its track is lost (the tracker drops it).
   std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
-  if (!features.has_torso) return;
+  Verdicts why(verdicts, tracks);
+  for (const auto& [id, role] : labels) why.set(*findTrack(tracks, id), role, VerdictReason::Kept);
+  const auto has = [&](FeatureRole r) { return std::find(roles.begin(), roles.end(), r) != roles.end(); };
+  if (!features.has_torso) {
+    for (FeatureRole r : roles)
+      if (!hasRole(labels, r)) why.setAll(r, VerdictReason::NoTorso);
+    why.finish(labels);
+    return;
+  }
   const ClassifierParams& c = params_.classifiers;
   const auto wants = [&](FeatureRole r) {
-    return std::find(roles.begin(), roles.end(), r) != roles.end() && !hasRole(labels, r);
+    if (!has(r)) return false;
+    if (const Track* holder = trackOf(labels, tracks, r)) {
+      for (const auto& t : tracks)
+        if (&t != holder) why.set(t, r, VerdictReason::RoleTaken, 0, 0, holder->id);
+      return false;
+    }
+    return true;
   };
-  const auto free = [&](const Track& t) { return t.state == TrackState::Measured && !labelled(labels, t.id); };
+  // Free for role r: measured and not labelled; `v` records which failed
+  // (`silent` only asks).
+  Verdicts silent(nullptr, tracks);
+  const auto free = [&](const Track& t, FeatureRole r, Verdicts& v) {
+    return !v.fails(t, r, labelled(labels, t.id), VerdictReason::LabelledOther) &&
+           !v.fails(t, r, t.state != TrackState::Measured, VerdictReason::Extrapolated);
+  };
   const double limb_geodesic = params_.min_limb_geodesic * size;
 
   if (wants(FeatureRole::Head)) {
+    constexpr FeatureRole kHead = FeatureRole::Head;
     // The manual takes the highest track within head_max_xz_distance of the
     // torso. The torso (the mask's centroid) moves toward a raised or reaching
     // arm, so without the motion rule the nearest track in XZ within 2.5 times
@@ -61,15 +137,24 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     const Track* best = nullptr;
     double best_xz = 0;
     for (const auto& t : tracks) {
-      if (!free(t) || t.age < c.head_min_lifetime || t.mean_speed > c.head_max_mean_speed) continue;
-      if (t.relative.y() >= 0) continue;  // above the torso
+      if (!free(t, kHead, why)) continue;
+      if (why.fails(t, kHead, t.age < c.head_min_lifetime, VerdictReason::TooYoung, t.age, c.head_min_lifetime)) continue;
+      if (why.fails(t, kHead, t.mean_speed > c.head_max_mean_speed, VerdictReason::TooFast, t.mean_speed,
+                    c.head_max_mean_speed))
+        continue;
+      if (why.fails(t, kHead, t.relative.y() >= 0, VerdictReason::NotAboveTorso, -t.relative.y())) continue;  // above the torso
       const double xz = std::hypot(t.relative.x(), t.relative.z());
-      if (xz > xz_limit) continue;
+      if (why.fails(t, kHead, xz > xz_limit, VerdictReason::TooFarXZ, xz, xz_limit)) continue;
+      if (params_.by_motion)
+        why.qualified(t, kHead, VerdictRanking::HighestAboveTorso, -t.relative.y(), xz_limit);
+      else
+        why.qualified(t, kHead, VerdictRanking::NearestInXZ, xz, xz_limit);
       if (!best || (params_.by_motion ? t.relative.y() < best->relative.y() : xz < best_xz)) {
         best = &t;
         best_xz = xz;
       }
     }
+    why.ranked(kHead, best);
     if (best) labels.emplace_back(best->id, FeatureRole::Head);
   }
 
@@ -88,10 +173,20 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     return isLeft(role) ? -s : s;
   };
   const auto sideMatches = [&](FeatureRole role, const Track& t) { return sideOf(role, t) > 0; };
-  const auto handCandidate = [&](FeatureRole role, const Track& t) {
-    return free(t) && t.age >= c.hand_min_lifetime && t.relative.y() <= c.hand_torso_height_tolerance &&
-           sideMatches(role, t) &&
-           (params_.by_motion ? t.summed_speed >= c.hand_min_summed_rel_mean_speed : t.geodesic >= limb_geodesic);
+  // The side check with its verdict: metres toward the person's right.
+  const auto wrongSide = [&](FeatureRole role, const Track& t, Verdicts& v) {
+    return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, isLeft(role) ? -sideOf(role, t) : sideOf(role, t));
+  };
+  const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v) {
+    return free(t, role, v) &&
+           !v.fails(t, role, t.age < c.hand_min_lifetime, VerdictReason::TooYoung, t.age, c.hand_min_lifetime) &&
+           !v.fails(t, role, t.relative.y() > c.hand_torso_height_tolerance, VerdictReason::TooLow, t.relative.y(),
+                    c.hand_torso_height_tolerance) &&
+           !wrongSide(role, t, v) &&
+           (params_.by_motion ? !v.fails(t, role, t.summed_speed < c.hand_min_summed_rel_mean_speed,
+                                         VerdictReason::TooSlow, t.summed_speed, c.hand_min_summed_rel_mean_speed)
+                              : !v.fails(t, role, t.geodesic < limb_geodesic, VerdictReason::NearCentre, t.geodesic,
+                                         limb_geodesic));
   };
 
   // A hand label can sit on the wrong track: given while the hands were
@@ -107,17 +202,25 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (!held || held->state != TrackState::Measured) continue;
     const bool held_across = sideOf(role, *held) < -across;
     const bool better_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
-      if (!handCandidate(role, t)) return false;
+      if (!handCandidate(role, t, silent)) return false;
       return (held_across && sideOf(role, t) > across) || t.geodesic > held->geodesic + farther;
     });
     if (better_waits) std::erase_if(labels, [&](const auto& l) { return l.second == role; });
   }
 
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
-    if (!wants(role) || (head_role && !head)) continue;  // hands wait for the head
+    if (!wants(role)) continue;
+    if (head_role && !head) {  // hands wait for the head
+      why.setAll(role, VerdictReason::WaitsForHead);
+      continue;
+    }
     const Track* best = nullptr;
-    for (const auto& t : tracks)
-      if (handCandidate(role, t) && (!best || t.geodesic > best->geodesic)) best = &t;
+    for (const auto& t : tracks) {
+      if (!handCandidate(role, t, why)) continue;
+      why.qualified(t, role, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);
+      if (!best || t.geodesic > best->geodesic) best = &t;
+    }
+    why.ranked(role, best);
     if (best) labels.emplace_back(best->id, role);
   }
 
@@ -125,28 +228,46 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (!wants(role)) continue;
     const Track* best = nullptr;
     for (const auto& t : tracks) {
-      if (!free(t) || t.age < c.foot_min_lifetime) continue;
-      if (t.relative.y() < c.foot_torso_height_tolerance) continue;  // beneath the torso
-      if (!sideMatches(role, t)) continue;
+      if (!free(t, role, why)) continue;
+      if (why.fails(t, role, t.age < c.foot_min_lifetime, VerdictReason::TooYoung, t.age, c.foot_min_lifetime)) continue;
+      if (why.fails(t, role, t.relative.y() < c.foot_torso_height_tolerance, VerdictReason::NotBelowTorso,
+                    t.relative.y(), c.foot_torso_height_tolerance))
+        continue;  // beneath the torso
+      if (wrongSide(role, t, why)) continue;
+      why.qualified(t, role, VerdictRanking::Lowest, t.relative.y(), c.foot_torso_height_tolerance);
       if (!best || t.relative.y() > best->relative.y()) best = &t;
     }
+    why.ranked(role, best);
     if (best) labels.emplace_back(best->id, role);
   }
 
   if (wants(FeatureRole::Effector)) {
+    constexpr FeatureRole kEnd = FeatureRole::Effector;
     const Track* best = nullptr;
     for (const auto& t : tracks) {
-      if (!free(t) || t.age < c.manipulator_min_lifetime) continue;
-      if (t.relative.y() > c.manipulator_torso_height_tolerance) continue;
+      if (!free(t, kEnd, why)) continue;
+      if (why.fails(t, kEnd, t.age < c.manipulator_min_lifetime, VerdictReason::TooYoung, t.age,
+                    c.manipulator_min_lifetime))
+        continue;
+      if (why.fails(t, kEnd, t.relative.y() > c.manipulator_torso_height_tolerance, VerdictReason::TooLow,
+                    t.relative.y(), c.manipulator_torso_height_tolerance))
+        continue;
       if (params_.by_motion) {
-        if (t.summed_speed < c.manipulator_min_summed_rel_mean_speed || t.speed < c.manipulator_min_rel_speed) continue;
-      } else if (t.geodesic < limb_geodesic) {
+        if (why.fails(t, kEnd, t.summed_speed < c.manipulator_min_summed_rel_mean_speed, VerdictReason::TooSlow,
+                      t.summed_speed, c.manipulator_min_summed_rel_mean_speed) ||
+            why.fails(t, kEnd, t.speed < c.manipulator_min_rel_speed, VerdictReason::TooSlowNow, t.speed,
+                      c.manipulator_min_rel_speed))
+          continue;
+      } else if (why.fails(t, kEnd, t.geodesic < limb_geodesic, VerdictReason::NearCentre, t.geodesic, limb_geodesic)) {
         continue;
       }
+      why.qualified(t, kEnd, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);
       if (!best || t.geodesic > best->geodesic) best = &t;
     }
+    why.ranked(kEnd, best);
     if (best) labels.emplace_back(best->id, FeatureRole::Effector);
   }
+  why.finish(labels);
 }
 
 }  // namespace opensf

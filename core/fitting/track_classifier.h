@@ -19,6 +19,7 @@
 #include "core/features/feature_tracker.h"
 #include "core/fitting/fitting_params.h"
 #include "core/fitting/skeleton_model.h"
+#include "core/fitting/skeleton_result.h"
 
 namespace opensf {
 
@@ -37,9 +38,11 @@ class TrackClassifier {
   // the model's missing roles to tracks that qualify. `size` scales the
   // geometric distances to the fitted body; `facing` (camera frame, unit) is
   // the direction the torso faces, (0, 0, -1) toward the camera.
+  // `verdicts` (optional) gets one entry per track, in the tracks' order:
+  // per role, the check that decided, written as the rules run.
   void classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                 const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
-                TrackLabels& labels) const;
+                TrackLabels& labels, std::vector<TrackVerdict>* verdicts = nullptr) const;
 
  private:
   Params params_;

@@ -1,0 +1,228 @@
+// The classifier's verdicts on hand-made tracks: for each reason a track gets
+// or misses a role, the verdict names the check and the numbers it compared,
+// and recording the verdicts changes no decision.
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/fitting/skeleton_model.h"
+#include "core/fitting/track_classifier.h"
+
+namespace opensf {
+namespace {
+
+using R = VerdictReason;
+using Role = FeatureRole;
+
+const Eigen::Vector3f kTorso(0, 0, 2);
+const Eigen::Vector3d kFacingCamera(0, 0, -1);
+
+// A measured track `relative` to the torso (camera frame: y down, so above
+// the torso is y < 0; facing the camera the person's right is -x).
+Track track(int id, Eigen::Vector3f relative, int age = 20, float geodesic = 0.2f) {
+  Track t;
+  t.id = id;
+  t.age = age;
+  t.measured_frames = age;
+  t.relative = relative;
+  t.position = kTorso + relative;
+  t.geodesic = geodesic;
+  return t;
+}
+
+FeatureSet torsoOnly() {
+  FeatureSet f;
+  f.has_torso = true;
+  f.torso = kTorso;
+  return f;
+}
+
+struct Classified {
+  TrackLabels labels;
+  std::vector<TrackVerdict> verdicts;
+  const RoleCheck& check(int id, Role role) const {
+    for (const auto& v : verdicts)
+      if (v.track_id == id) return v.check(role);
+    throw std::runtime_error("no verdict for track " + std::to_string(id));
+  }
+  const TrackVerdict& verdict(int id) const {
+    for (const auto& v : verdicts)
+      if (v.track_id == id) return v;
+    throw std::runtime_error("no verdict for track " + std::to_string(id));
+  }
+};
+
+TrackClassifier classifier(bool by_motion = false) {
+  TrackClassifier c;
+  c.setParams({.classifiers = {}, .by_motion = by_motion, .min_limb_geodesic = 0.35});
+  return c;
+}
+
+// Classifies with and without verdicts: the labels must agree.
+Classified classify(const TrackClassifier& c, const std::string_view model, const std::vector<Track>& tracks,
+             const FeatureSet& features = torsoOnly(), TrackLabels labels = {}) {
+  const std::vector<FeatureRole> roles = skeletonModel(model).roles();
+  TrackLabels without = labels;
+  c.classify(roles, features, tracks, 1.0, kFacingCamera, without);
+  Classified run{std::move(labels), {}};
+  c.classify(roles, features, tracks, 1.0, kFacingCamera, run.labels, &run.verdicts);
+  EXPECT_EQ(run.labels, without) << "recording the verdicts changed a decision";
+  EXPECT_EQ(run.verdicts.size(), tracks.size());
+  return run;
+}
+
+TEST(TrackVerdicts, HeadAndHandsChosenAndWhyTheOthersWereNot) {
+  const std::vector<Track> tracks = {
+      track(1, {0, -0.5f, 0.05f}),                      // the head: nearest in XZ above the torso
+      track(2, {0.15f, -0.4f, 0}),                      // above too, but further in XZ
+      track(3, {-0.6f, -0.1f, 0}, 20, 0.7f),            // the person's right, far along the body
+      track(4, {0.2f, 0.1f, 0}, 20, 0.21f),             // left side, too near the centre
+      track(5, {0.5f, -0.1f, 0}, 3, 0.8f),              // left side, too young
+      track(6, {0.0f, 0.6f, 0}),                        // well below the torso
+  };
+  const Classified run = classify(classifier(), "upper", tracks);
+
+  EXPECT_EQ(run.verdict(1).role, Role::Head);
+  const RoleCheck& head = run.check(1, Role::Head);
+  EXPECT_EQ(head.reason, R::Chosen);
+  EXPECT_EQ(head.ranking, VerdictRanking::NearestInXZ);
+  EXPECT_NEAR(head.value, 0.05, 1e-6);
+  EXPECT_NEAR(head.limit, 0.25, 1e-6);  // 2.5 x head_max_xz_distance without the motion rule
+
+  const RoleCheck& second = run.check(2, Role::Head);
+  EXPECT_EQ(second.reason, R::Outranked);
+  EXPECT_EQ(second.other, 1);
+  EXPECT_NEAR(second.value, 0.15, 1e-6);
+  EXPECT_NEAR(second.limit, 0.05, 1e-6);  // the winner's
+
+  EXPECT_EQ(run.verdict(3).role, Role::RightHand);
+  EXPECT_EQ(run.check(3, Role::RightHand).reason, R::Chosen);
+  EXPECT_NEAR(run.check(3, Role::RightHand).value, 0.7, 1e-6);
+  EXPECT_EQ(run.check(3, Role::LeftHand).reason, R::WrongSide);
+  EXPECT_EQ(run.check(1, Role::LeftHand).reason, R::LabelledOther);  // the head is not a hand
+
+  const RoleCheck& near = run.check(4, Role::LeftHand);
+  EXPECT_EQ(near.reason, R::NearCentre);
+  EXPECT_NEAR(near.value, 0.21, 1e-6);
+  EXPECT_NEAR(near.limit, 0.35, 1e-6);
+  EXPECT_EQ(run.check(4, Role::RightHand).reason, R::WrongSide);
+  EXPECT_NEAR(run.check(4, Role::RightHand).value, -0.2, 1e-6);  // 0.2 m to the person's left
+  EXPECT_EQ(run.verdict(4).role, Role::None);
+  EXPECT_EQ(run.verdict(4).summaryRole(), Role::LeftHand);  // got furthest there
+
+  const RoleCheck& young = run.check(5, Role::LeftHand);
+  EXPECT_EQ(young.reason, R::TooYoung);
+  EXPECT_EQ(young.value, 3);
+  EXPECT_EQ(young.limit, 5);
+
+  EXPECT_EQ(run.check(6, Role::Head).reason, R::NotAboveTorso);
+  EXPECT_NEAR(run.check(6, Role::Head).value, -0.6, 1e-6);
+  EXPECT_EQ(run.check(6, Role::LeftHand).reason, R::TooLow);
+  EXPECT_NEAR(run.check(6, Role::LeftHand).value, 0.6, 1e-6);
+  EXPECT_NEAR(run.check(6, Role::LeftHand).limit, 0.3, 1e-6);
+
+  // The model has no feet.
+  EXPECT_EQ(run.check(1, Role::LeftFoot).reason, R::NotChecked);
+}
+
+TEST(TrackVerdicts, WrongSideForTheLeftHand) {
+  // Only a right-side hand: the left hand's check stops at the side.
+  const Classified run = classify(classifier(), "upper", {track(1, {0, -0.5f, 0}), track(2, {-0.6f, -0.1f, 0}, 20, 0.7f)});
+  // Left is decided first, so track 2 was free then and failed on the side.
+  const RoleCheck& left = run.check(2, Role::LeftHand);
+  EXPECT_EQ(left.reason, R::WrongSide);
+  EXPECT_NEAR(left.value, 0.6, 1e-6);  // 0.6 m to the person's right
+  EXPECT_EQ(run.verdict(2).role, Role::RightHand);
+  EXPECT_EQ(run.verdict(2).summaryRole(), Role::RightHand);
+}
+
+TEST(TrackVerdicts, ExtrapolatedTooFastAndFarInXZ) {
+  Track gone = track(1, {0, -0.5f, 0});
+  gone.state = TrackState::Extrapolated;
+  Track fast = track(2, {0.02f, -0.45f, 0});
+  fast.mean_speed = 0.5f;
+  const Track wide = track(3, {0.3f, -0.45f, 0}, 20, 0.1f);
+  const Classified run = classify(classifier(), "upper", {gone, fast, wide});
+  EXPECT_EQ(run.check(1, Role::Head).reason, R::Extrapolated);
+  EXPECT_EQ(run.check(1, Role::LeftHand).reason, R::WaitsForHead);  // no head: hands not looked at
+  EXPECT_EQ(run.verdict(1).summaryRole(), Role::LeftHand);
+  EXPECT_EQ(run.check(2, Role::Head).reason, R::TooFast);
+  EXPECT_NEAR(run.check(2, Role::Head).value, 0.5, 1e-6);
+  EXPECT_NEAR(run.check(2, Role::Head).limit, 0.2, 1e-6);
+  EXPECT_EQ(run.check(3, Role::Head).reason, R::TooFarXZ);
+  EXPECT_NEAR(run.check(3, Role::Head).value, 0.3, 1e-6);
+  EXPECT_NEAR(run.check(3, Role::Head).limit, 0.25, 1e-6);
+  EXPECT_TRUE(run.labels.empty());
+}
+
+TEST(TrackVerdicts, KeptLabelsAndTakenRoles) {
+  const std::vector<Track> tracks = {track(1, {0, -0.5f, 0}), track(2, {0.01f, -0.48f, 0})};
+  const Classified first = classify(classifier(), "upper", tracks);
+  ASSERT_EQ(first.verdict(1).role, Role::Head);
+  const Classified second = classify(classifier(), "upper", tracks, torsoOnly(), first.labels);
+  EXPECT_EQ(second.check(1, Role::Head).reason, R::Kept);
+  EXPECT_EQ(second.verdict(1).role, Role::Head);
+  EXPECT_EQ(second.check(2, Role::Head).reason, R::RoleTaken);
+  EXPECT_EQ(second.check(2, Role::Head).other, 1);
+}
+
+TEST(TrackVerdicts, NoTorsoClassifiesNothing) {
+  FeatureSet none;
+  const Classified run = classify(classifier(), "upper", {track(1, {0, -0.5f, 0})}, none);
+  EXPECT_EQ(run.check(1, Role::Head).reason, R::NoTorso);
+  EXPECT_EQ(run.check(1, Role::RightHand).reason, R::NoTorso);
+  EXPECT_EQ(run.verdict(1).role, Role::None);
+}
+
+TEST(TrackVerdicts, FeetBeneathTheTorsoLowestChosen) {
+  const std::vector<Track> tracks = {
+      track(1, {0.15f, 0.9f, 0}),   // the person's left, lowest
+      track(2, {0.15f, 0.6f, 0}),   // left, higher
+      track(3, {0.15f, 0.1f, 0}),   // not beneath the torso enough
+  };
+  const Classified run = classify(classifier(), "lower", tracks);
+  EXPECT_EQ(run.check(1, Role::LeftFoot).reason, R::Chosen);
+  EXPECT_EQ(run.check(1, Role::LeftFoot).ranking, VerdictRanking::Lowest);
+  EXPECT_EQ(run.check(2, Role::LeftFoot).reason, R::Outranked);
+  EXPECT_EQ(run.check(2, Role::LeftFoot).other, 1);
+  EXPECT_EQ(run.check(2, Role::RightFoot).reason, R::WrongSide);
+  EXPECT_EQ(run.check(3, Role::LeftFoot).reason, R::NotBelowTorso);
+  EXPECT_NEAR(run.check(3, Role::LeftFoot).value, 0.1, 1e-6);
+  EXPECT_NEAR(run.check(3, Role::LeftFoot).limit, 0.3, 1e-6);
+}
+
+TEST(TrackVerdicts, MotionRuleSaysTooSlow) {
+  Track head = track(1, {0, -0.5f, 0});
+  Track still = track(2, {-0.6f, -0.1f, 0}, 20, 0.7f);
+  still.summed_speed = 0.01f;
+  const Classified run = classify(classifier(true), "upper", {head, still});
+  EXPECT_EQ(run.check(1, Role::Head).reason, R::Chosen);
+  EXPECT_EQ(run.check(1, Role::Head).ranking, VerdictRanking::HighestAboveTorso);
+  EXPECT_EQ(run.check(2, Role::RightHand).reason, R::TooSlow);
+  EXPECT_NEAR(run.check(2, Role::RightHand).value, 0.01, 1e-6);
+  EXPECT_NEAR(run.check(2, Role::RightHand).limit, 0.05, 1e-6);
+
+  Track end = track(3, {0, -0.3f, 0}, 20, 0.6f);
+  end.summed_speed = 1;
+  end.speed = 0.01f;
+  const Classified manipulator = classify(classifier(true), "manipulator", {end});
+  EXPECT_EQ(manipulator.check(3, Role::Effector).reason, R::TooSlowNow);
+  EXPECT_NEAR(manipulator.check(3, Role::Effector).limit, 0.08, 1e-6);
+}
+
+TEST(TrackVerdicts, TheVectorIsReusedFrameToFrame) {
+  const std::vector<Track> tracks = {track(1, {0, -0.5f, 0}), track(2, {0.5f, -0.1f, 0})};
+  const TrackClassifier c = classifier();
+  const std::vector<FeatureRole> roles = skeletonModel("upper").roles();
+  TrackLabels labels;
+  std::vector<TrackVerdict> verdicts;
+  c.classify(roles, torsoOnly(), tracks, 1.0, kFacingCamera, labels, &verdicts);
+  const TrackVerdict* storage = verdicts.data();
+  for (int frame = 0; frame < 5; ++frame) c.classify(roles, torsoOnly(), tracks, 1.0, kFacingCamera, labels, &verdicts);
+  EXPECT_EQ(verdicts.data(), storage);
+  EXPECT_EQ(verdicts.size(), 2u);
+}
+
+}  // namespace
+}  // namespace opensf
