@@ -84,7 +84,7 @@ set_tests_properties(devices.fakenect PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${
 # exits 77 (skipped, with the reason) without a display or the real frames.
 add_executable(png_stats gui/png_stats.cpp)
 target_link_libraries(png_stats PRIVATE opensf::opencv opensf_warnings)
-foreach(gui_test smoke script keys robustness record)
+foreach(gui_test smoke script keys robustness record view3d)
   add_test(NAME gui.${gui_test}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gui/${gui_test}_test.sh
             $<TARGET_FILE:opensf-workbench> ${OPENSF_SHARED_DIR} $<TARGET_FILE:png_stats>)

@@ -200,6 +200,13 @@ TEST(Script, ABadLineNamesItsNumber) {
   EXPECT_THROW(parseScript("step many", "t"), Error);
   EXPECT_THROW(parseScript("layout sideways", "t"), Error);
   EXPECT_EQ(parseScript("layout reset", "t").at(0).kind, ScriptStep::Kind::ResetLayout);
+  EXPECT_THROW(parseScript("view3d colour rainbow", "t"), Error);
+  EXPECT_THROW(parseScript("view3d limits", "t"), Error);
+  const ScriptStep user = parseScript("view3d colour user", "t").at(0);
+  EXPECT_EQ(user.kind, ScriptStep::Kind::ViewOption);
+  EXPECT_EQ(user.text, "colour");
+  EXPECT_EQ(user.number, 1);
+  EXPECT_EQ(parseScript("view3d limits off", "t").at(0).number, 0);
 }
 
 class NoHost : public ScriptHost {

@@ -13,6 +13,7 @@ add_library(opensf_ui STATIC
   panels/segmentation_panel.cpp
   panels/geodesic_panel.cpp
   panels/features_panel.cpp
+  panels/track_verdict_text.cpp
   panels/ground_truth_panel.cpp
   panels/view3d_panel.cpp
   panels/parameters_panel.cpp

@@ -113,6 +113,11 @@ void Workbench::resetLayout() {
   ImGui::MarkIniSettingsDirty();
 }
 
+void Workbench::setViewOption(const std::string& option, int value) {
+  if (option == "colour") view3d_->setColorByUser(value != 0);
+  if (option == "limits") view3d_->setShowLimits(value != 0);
+}
+
 void Workbench::drawFrame(double ui_frame_ms) {
   UiContext ctx{session_,     session_.latestResult(), session_.status(), shader_dir_, status_line_,
                 frame_images_, ui_frame_ms,            reset_layout_};

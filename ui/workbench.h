@@ -42,6 +42,8 @@ class Workbench {
   // The View menu's "Reset layout": every window at its default place and
   // size, shown or hidden as by default (applied at the next frame).
   void resetLayout();
+  // A script's view option ("colour", "limits"): the 3D view's controls.
+  void setViewOption(const std::string& option, int value);
   StatusLine& statusLine() { return status_line_; }
   // The titles of the top-level windows drawn in the last frame.
   static std::vector<std::string> drawnWindowTitles();

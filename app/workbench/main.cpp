@@ -112,6 +112,8 @@ class ScreenshotRequest final : public ScriptHost {
   void requestScreenshot(const std::filesystem::path& file) override { file_ = file; }
   void requestLayoutReset() override { layout_reset_ = true; }
   bool takeLayoutReset() { return std::exchange(layout_reset_, false); }
+  void setViewOption(const std::string& option, int value) override { view_options_.emplace_back(option, value); }
+  std::vector<std::pair<std::string, int>> takeViewOptions() { return std::exchange(view_options_, {}); }
   std::optional<std::filesystem::path> take() {
     auto file = std::move(file_);
     file_.reset();
@@ -121,6 +123,7 @@ class ScreenshotRequest final : public ScriptHost {
  private:
   std::optional<std::filesystem::path> file_;
   bool layout_reset_ = false;
+  std::vector<std::pair<std::string, int>> view_options_;
 };
 
 class FrameTimer {
@@ -222,6 +225,7 @@ int runWorkbench(const Options& options) {
       return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
     };
     if (screenshots.takeLayoutReset()) workbench.resetLayout();
+    for (const auto& [option, value] : screenshots.takeViewOptions()) workbench.setViewOption(option, value);
     window.beginFrame();
     workbench.drawFrame(timer.meanMs());
     FrameSplit split;

@@ -141,6 +141,16 @@ ScriptStep parseLine(const std::string& line) {
   } else if (verb == "layout") {
     if (rest != "reset") throw Error("'layout' takes reset, got '" + rest + "'");
     step.kind = ScriptStep::Kind::ResetLayout;
+  } else if (verb == "view3d") {
+    const auto [what, arg] = splitVerb(rest);
+    step.kind = ScriptStep::Kind::ViewOption;
+    step.text = what;
+    if (what == "colour" && (arg == "depth" || arg == "user"))
+      step.number = arg == "user";
+    else if (what == "limits" && (arg == "on" || arg == "off"))
+      step.number = arg == "on";
+    else
+      throw Error("'view3d' takes colour depth|user or limits on|off, got '" + rest + "'");
   } else if (verb == "expect") {
     const auto [what, arg] = splitVerb(rest);
     if (what == "frame") {
@@ -165,7 +175,7 @@ ScriptStep parseLine(const std::string& line) {
   } else {
     throw Error("unknown command '" + verb +
                 "' (expected open, play, pause, step, seek, first, last, speed, repeat, set, preset, record, wait, "
-                "screenshot, layout, expect, quit)");
+                "screenshot, layout, view3d, expect, quit)");
   }
   return step;
 }
@@ -239,6 +249,10 @@ void ScriptRunner::execute(const ScriptStep& step, TrackingSession& session, Scr
     case Kind::ResetLayout:
       host.requestLayoutReset();
       frames_to_wait_ = 1;  // applied when the next frame is drawn
+      break;
+    case Kind::ViewOption:
+      host.setViewOption(step.text, static_cast<int>(step.number));
+      frames_to_wait_ = 1;  // drawn with it on the next frame
       break;
     case Kind::Screenshot:
       host.requestScreenshot(step.text);

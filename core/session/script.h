@@ -16,6 +16,8 @@
 //   wait N | wait Nms      N UI frames / N milliseconds
 //   screenshot FILE        save the window as PNG
 //   layout reset           every window back to its default place, size and visibility
+//   view3d colour depth|user   the 3D view's point colours
+//   view3d limits on|off       the 3D view's joint-angle limits
 //   expect frame I         fail unless frame I is on show
 //   expect param KEY VALUE fail unless the parameter has that value
 //   expect error TEXT      fail unless the latest error contains TEXT
@@ -36,13 +38,13 @@ class TrackingSession;
 
 struct ScriptStep {
   enum class Kind {
-    Command, WaitFrames, WaitTime, Screenshot, ResetLayout, ExpectFrame, ExpectParam, ExpectError, Quit
+    Command, WaitFrames, WaitTime, Screenshot, ResetLayout, ViewOption, ExpectFrame, ExpectParam, ExpectError, Quit
   };
   Kind kind = Kind::Command;
   int line = 0;  // 1-based, for messages
   SessionCommand command;             // Command
-  std::int64_t number = 0;            // WaitFrames, WaitTime (ms), ExpectFrame
-  std::string text;                   // Screenshot file, ExpectParam key, ExpectError text
+  std::int64_t number = 0;            // WaitFrames, WaitTime (ms), ExpectFrame, ViewOption's value
+  std::string text;                   // Screenshot file, ExpectParam key, ExpectError text, ViewOption's name
   ParamValue value;                   // ExpectParam
 };
 
@@ -57,6 +59,8 @@ class ScriptHost {
   virtual void requestScreenshot(const std::filesystem::path& file) = 0;
   // The View menu's "Reset layout" (hosts without windows ignore it).
   virtual void requestLayoutReset() {}
+  // A view's display option: "colour" (0 depth, 1 user), "limits" (0/1).
+  virtual void setViewOption(const std::string& /*option*/, int /*value*/) {}
 };
 
 // Runs a parsed script, one update() per UI frame. It never blocks: a line

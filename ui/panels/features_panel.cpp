@@ -4,6 +4,8 @@
 #include <iterator>
 #include <string>
 
+#include "ui/panels/track_verdict_text.h"
+
 namespace opensf::ui {
 namespace {
 
@@ -12,6 +14,28 @@ constexpr std::size_t kHistoryFrames = 200;
 std::string labelOf(const FrameResult& r, int track_id) {
   const std::string_view label = r.skeleton.labelOf(track_id);
   return label.empty() ? "none" : std::string(label);
+}
+
+// Every role the classifier looked at for the track, with its reason.
+void verdictTooltip(const FrameResult& r, const Track& t) {
+  ImGui::BeginTooltip();
+  ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(toImColor(idColor(t.id))), "track %d: %s", t.id,
+                     labelOf(r, t.id).c_str());
+  ImGui::SameLine();
+  ImGui::TextDisabled("(%s, age %d, geodesic %.2f m)", t.state == TrackState::Measured ? "measured" : "extrapolated",
+                      t.age, t.geodesic);
+  const TrackVerdict* v = r.skeleton.verdictOf(t.id);
+  if (!v) {
+    ImGui::TextUnformatted(r.skeleton.fitted ? "no verdict" : "not classified: the skeleton is not fitted");
+  } else {
+    ImGui::TextUnformatted(verdictSummary(*v).c_str());
+    ImGui::Separator();
+    for (int role = 1; role < kFeatureRoleCount; ++role) {
+      const std::string line = roleCheckText(static_cast<FeatureRole>(role), v->checks[static_cast<std::size_t>(role)]);
+      if (!line.empty()) ImGui::BulletText("%s", line.c_str());
+    }
+  }
+  ImGui::EndTooltip();
 }
 
 }  // namespace
@@ -40,6 +64,7 @@ void FeaturesPanel::drawContents(UiContext& ctx) {
                                       ImGui::GetTextLineHeightWithSpacing() * (2.5f + ctx.result->tracks.size()));
   view_.draw(table_height);
   drawOverlay(*ctx.result);
+  if (const Track* t = hoveredTrack(*ctx.result)) verdictTooltip(*ctx.result, *t);
   drawTable(*ctx.result);
 }
 
@@ -53,6 +78,23 @@ void FeaturesPanel::remember(const FrameResult& r) {
     const auto last = std::prev(history_.end());
     history_.erase(r.index - first->first >= last->first - r.index ? first : last);
   }
+}
+
+const Track* FeaturesPanel::hoveredTrack(const FrameResult& r) const {
+  const auto mouse = view_.hovered();
+  if (!mouse) return nullptr;
+  // Within 8 screen pixels of the track's marker, the nearest.
+  const float reach = 8.0f / std::max(view_.pixelsPerImagePixel(), 1e-3f);
+  const Track* best = nullptr;
+  float best_d2 = reach * reach;
+  for (const Track& t : r.tracks) {
+    const float du = t.pixel.x - static_cast<float>(mouse->x), dv = t.pixel.y - static_cast<float>(mouse->y);
+    if (du * du + dv * dv <= best_d2) {
+      best_d2 = du * du + dv * dv;
+      best = &t;
+    }
+  }
+  return best;
 }
 
 void FeaturesPanel::drawOverlay(const FrameResult& r) const {
@@ -108,9 +150,10 @@ void FeaturesPanel::drawTable(const FrameResult& r) const {
   }
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_SizingFixedFit;
-  if (!ImGui::BeginTable("tracks", 8, flags, ImGui::GetContentRegionAvail())) return;
-  ImGui::TableSetupScrollFreeze(0, 1);
-  for (const char* h : {"id", "label", "state", "age", "measured", "lost", "speed m/f", "geodesic m"})
+  if (!ImGui::BeginTable("tracks", 9, flags | ImGuiTableFlags_ScrollX, ImGui::GetContentRegionAvail())) return;
+  ImGui::TableSetupScrollFreeze(1, 1);
+  for (const char* h : {"id", "label", "why (hover: every role)", "state", "age", "measured", "lost", "speed m/f",
+                        "geodesic m"})
     ImGui::TableSetupColumn(h);
   ImGui::TableHeadersRow();
   for (const Track& t : r.tracks) {
@@ -119,6 +162,10 @@ void FeaturesPanel::drawTable(const FrameResult& r) const {
     ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(toImColor(idColor(t.id))), "%d", t.id);
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(labelOf(r, t.id).c_str());
+    ImGui::TableNextColumn();
+    const TrackVerdict* v = r.skeleton.verdictOf(t.id);
+    ImGui::TextUnformatted(v ? verdictSummary(*v).c_str() : "-");
+    if (ImGui::IsItemHovered()) verdictTooltip(r, t);
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(t.state == TrackState::Measured ? "measured" : "extrapolated");
     ImGui::TableNextColumn();

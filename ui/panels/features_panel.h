@@ -1,8 +1,9 @@
 #pragma once
 // Feature tracking, drawn from the FrameResult: each live track with its id,
-// the label the skeleton gave it ("none" until the fitter classifies it),
-// measured (filled) or extrapolated (hollow), its trail over the last frames,
-// its velocity, and a table with its lifespan and speeds.
+// the label the skeleton gave it ("none" until the fitter classifies it) and
+// why (the classifier's verdict; hover a track or its row for every role's
+// check), measured (filled) or extrapolated (hollow), its trail over the last
+// frames, its velocity, and a table with its lifespan and speeds.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -27,6 +28,7 @@ class FeaturesPanel final : public Panel {
   };
   void remember(const FrameResult& result);
   void drawOverlay(const FrameResult& result) const;
+  const Track* hoveredTrack(const FrameResult& result) const;
   void drawTable(const FrameResult& result) const;
 
   ImageView view_;

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <utility>
+#include <numbers>
 
+#include <Eigen/Geometry>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "ui/panels/skeleton_overlay.h"
@@ -15,11 +19,12 @@ namespace {
 // about x, so nothing is mirrored.
 const glm::mat4 kCameraToWorld = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f, -1.0f, -1.0f));
 
-// Not a fitted floor (that needs the tracking stages): a level reference
-// grid 1.2 m below the sensor, in front of it, to judge scale and tilt.
+// Without a fitted floor (the segmenter fits one only with background method
+// none): a level reference grid 1.2 m below the sensor, in front of it, to
+// judge scale and tilt.
 constexpr float kGridDrop = 1.2f;
 
-std::vector<ColoredVertex> floorGrid() {
+std::vector<ColoredVertex> referenceGrid() {
   std::vector<ColoredVertex> lines;
   const glm::vec3 color(0.35f, 0.35f, 0.38f);
   for (int i = -6; i <= 6; ++i) {
@@ -33,6 +38,43 @@ std::vector<ColoredVertex> floorGrid() {
     lines.push_back({{3.0f, kGridDrop, z}, color});
   }
   return lines;
+}
+
+// The segmenter's floor plane as a grid of the reference grid's size, centred
+// under the point 3 m in front of the sensor; green-grey to tell it apart.
+std::vector<ColoredVertex> fittedGrid(const FloorPlane& floor) {
+  const Eigen::Vector3f n = floor.normal.normalized();
+  const Eigen::Vector3f ahead(0, 0, 3);
+  const Eigen::Vector3f centre = ahead - (n.dot(ahead) + floor.d / floor.normal.norm()) * n;
+  const Eigen::Vector3f across = (Eigen::Vector3f::UnitX() - n.x() * n).normalized();
+  const Eigen::Vector3f along = n.cross(across).normalized();
+  const glm::vec3 color(0.3f, 0.5f, 0.35f);
+  const auto at = [&](float a, float b) {
+    const Eigen::Vector3f p = centre + a * across + b * along;
+    return glm::vec3(p.x(), p.y(), p.z());
+  };
+  std::vector<ColoredVertex> lines;
+  for (int i = -6; i <= 6; ++i) {
+    const float t = 0.5f * static_cast<float>(i);
+    lines.push_back({at(t, -3.0f), color});
+    lines.push_back({at(t, 3.0f), color});
+    lines.push_back({at(-3.0f, t), color});
+    lines.push_back({at(3.0f, t), color});
+  }
+  return lines;
+}
+
+glm::vec3 toGlm(const Eigen::Vector3d& v) {
+  return glm::vec3(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+}
+
+// The colour of the axis a rotation turns about: x red, y green, z blue.
+glm::vec3 axisColor(DofKind kind) {
+  switch (kind) {
+    case DofKind::RotateX: return {0.95f, 0.35f, 0.35f};
+    case DofKind::RotateY: return {0.35f, 0.9f, 0.4f};
+    default: return {0.4f, 0.55f, 1.0f};
+  }
 }
 
 }  // namespace
@@ -52,7 +94,7 @@ void View3DPanel::loadShaders(UiContext& ctx) {
   lines_program_ = ShaderProgram::load(ctx.shader_dir, "line.vert", "line.frag");
   if (!points_program_.valid()) ctx.status_line.show(points_program_.error(), true);
   if (!lines_program_.valid()) ctx.status_line.show(lines_program_.error(), true);
-  grid_.upload(floorGrid());
+  grid_.upload(referenceGrid());
 }
 
 void View3DPanel::drawContents(UiContext& ctx) {
@@ -66,6 +108,18 @@ void View3DPanel::drawContents(UiContext& ctx) {
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90);
   if (ImGui::SliderFloat("point size", &point_size_, 1.0f, 6.0f, "%.0f px")) dirty_ = true;
+  ImGui::SetNextItemWidth(90);
+  const bool recolor = ImGui::Combo("colour", &color_by_, "by depth\0by user\0") || std::exchange(recolor_, false);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("By user: the segment's user map; the tracked user green, other users by id, the rest grey.");
+  ImGui::SameLine();
+  if (ImGui::Checkbox("limits", &show_limits_) && ctx.result) {
+    updateLimits(ctx.result->skeleton);
+    dirty_ = true;
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Each joint's allowed range per rotation (the model's limits): an arc swept by the bone it\n"
+                      "moves, red about x, green y, blue z; the bone itself is the current angle.");
   ImGui::SameLine();
   ImGui::TextDisabled("drag: orbit | right drag: pan | wheel: zoom");
 
@@ -78,7 +132,7 @@ void View3DPanel::drawContents(UiContext& ctx) {
   // layout; step 4 there).
   const int step = ctx.result ? std::clamp(static_cast<int>(std::ceil(ctx.result->depth.cols / (0.6 * width))), 1, 8)
                               : pixel_step_;
-  if (ctx.result && (ctx.result != shown_ || step != pixel_step_)) {
+  if (ctx.result && (ctx.result != shown_ || step != pixel_step_ || recolor)) {
     pixel_step_ = step;
     updateCloud(ctx.result);
   }
@@ -94,15 +148,51 @@ void View3DPanel::drawContents(UiContext& ctx) {
   ImGui::GetWindowDrawList()->AddImage(toImTexture(target_.colorTexture()), origin,
                                        ImVec2(origin.x + static_cast<float>(width), origin.y + static_cast<float>(height)),
                                        ImVec2(0, 1), ImVec2(1, 0));
-  if (!shown_) ImGui::GetWindowDrawList()->AddText(ImVec2(origin.x + 8, origin.y + 8), IM_COL32(200, 200, 200, 255),
-                                                   "No frame yet: open a source.");
+  ImDrawList* list = ImGui::GetWindowDrawList();
+  if (!shown_) list->AddText(ImVec2(origin.x + 8, origin.y + 8), IM_COL32(200, 200, 200, 255), "No frame yet: open a source.");
+  // Which floor is drawn.
+  char floor_label[128];
+  if (fitted_floor_)
+    std::snprintf(floor_label, sizeof floor_label, "floor: fitted, %.2f m below, tilt %.0f deg", floor_height_,
+                  floor_tilt_);
+  else
+    std::snprintf(floor_label, sizeof floor_label, "floor: level grid 1.2 m below (not fitted)");
+  list->AddText(ImVec2(origin.x + 6, origin.y + static_cast<float>(height) - ImGui::GetTextLineHeight() - 4),
+                fitted_floor_ ? IM_COL32(140, 220, 160, 255) : IM_COL32(170, 170, 180, 255), floor_label);
 }
 
 void View3DPanel::updateCloud(const std::shared_ptr<const FrameResult>& result) {
   std::vector<Eigen::Vector3f> points;
   depthToPointCloud(result->depth, result->intrinsics, pixel_step_, points);
-  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points upload as packed xyz");
-  cloud_.upload(points.empty() ? nullptr : points.front().data(), static_cast<int>(points.size()));
+  const cv::Mat1b& users = result->segment.user_map;
+  if (color_by_ == 1 && users.size() == result->depth.size()) {
+    // The same pixels in the same order as depthToPointCloud, with the
+    // user map's colour (grey by depth where nobody is).
+    std::vector<ColoredVertex> colored;
+    colored.reserve(points.size());
+    const cv::Vec3b tracked{40, 140, 65};  // the Segmentation overview's green, darker under the joints
+    std::size_t i = 0;
+    for (int v = 0; v < result->depth.rows; v += pixel_step_) {
+      const auto* depth = result->depth.ptr<std::uint16_t>(v);
+      const auto* user = users.ptr<std::uint8_t>(v);
+      for (int u = 0; u < result->depth.cols; u += pixel_step_) {
+        if (depth[u] == 0) continue;
+        const Eigen::Vector3f& p = points[i++];
+        glm::vec3 color;
+        if (user[u] == 0) {
+          color = glm::vec3(0.55f - 0.08f * std::clamp(p.z() - 1.0f, 0.0f, 4.0f));
+        } else {
+          const cv::Vec3b c = user[u] == result->segment.user_id ? tracked : idColor(user[u]);
+          color = glm::vec3(c[0], c[1], c[2]) / 255.0f;
+        }
+        colored.push_back({{p.x(), p.y(), p.z()}, color});
+      }
+    }
+    cloud_.upload(colored);
+  } else {
+    static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points upload as packed xyz");
+    cloud_.upload(points.empty() ? nullptr : points.front().data(), static_cast<int>(points.size()));
+  }
   if (!points.empty()) {
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
     for (const auto& p : points) sum += p;
@@ -121,8 +211,90 @@ void View3DPanel::updateCloud(const std::shared_ptr<const FrameResult>& result) 
     if (!shown_) reset_requested_ = true;  // first frame: aim at it
   }
   updateSkeleton(result->skeleton);
+  updateLimits(result->skeleton);
+  updateFloor(*result);
   shown_ = result;
   dirty_ = true;
+}
+
+void View3DPanel::updateFloor(const FrameResult& result) {
+  const FloorPlane& floor = result.segment.floor;
+  const bool found = floor.found && floor.normal.norm() > 0;
+  if (found) {
+    const float norm = floor.normal.norm();
+    const float height = floor.d / norm;
+    const float tilt = std::acos(std::clamp(-floor.normal.y() / norm, -1.0f, 1.0f)) * 180.0f / std::numbers::pi_v<float>;
+    if (!fitted_floor_ || height != floor_height_ || tilt != floor_tilt_) grid_.upload(fittedGrid(floor));
+    floor_height_ = height;
+    floor_tilt_ = tilt;
+  } else if (fitted_floor_) {
+    grid_.upload(referenceGrid());
+  }
+  fitted_floor_ = found;
+}
+
+// Per rotational dof of each joint: the arc its bone (to the joint's first
+// child) sweeps from the dof's min to its max, the other dofs as fitted, at
+// 40% of the bone's length, with spokes at both ends.
+void View3DPanel::updateLimits(const SkeletonResult& skeleton) {
+  std::vector<ColoredVertex> lines;
+  if (show_limits_ && skeleton.fitted && !skeleton.pose.empty()) {
+    const SkeletonModel& model = skeletonModel(skeleton.model);
+    if (!kinematics_ || kinematics_->model().name != model.name) kinematics_ = std::make_unique<SkeletonKinematics>(model);
+    const SkeletonKinematics& kin = *kinematics_;
+    if (static_cast<int>(skeleton.pose.size()) == kin.size()) {
+      const PoseVector pose = Eigen::Map<const Eigen::VectorXd>(skeleton.pose.data(), kin.size());
+      PosedJoints posed;
+      kin.forward(pose, posed);
+      const auto& joints = model.joints;
+      for (int j = 0; j < static_cast<int>(joints.size()); ++j) {
+        int child = -1;
+        for (int c = j + 1; c < static_cast<int>(joints.size()) && child < 0; ++c)
+          if (joints[c].parent == j) child = c;
+        if (child < 0) continue;
+        const Eigen::Vector3d bone_world = posed.position[child] - posed.position[j];
+        const double length = bone_world.norm();
+        if (length < 1e-6) continue;
+        // The reported joint (smoothed) is where the arcs go.
+        const SkeletonJoint* shown = skeleton.find(joints[j].name);
+        const Eigen::Vector3d centre = shown ? shown->position.cast<double>() : posed.position[j];
+        const Eigen::Matrix3d parent = joints[j].parent >= 0 ? posed.frame[joints[j].parent] : Eigen::Matrix3d::Identity();
+        const Eigen::Vector3d local = posed.frame[j].transpose() * bone_world / length;  // in the joint's frame
+        const auto& dofs = joints[j].dofs;
+        for (std::size_t k = 0; k < dofs.size(); ++k) {
+          const Dof& d = dofs[k];
+          if (d.kind != DofKind::RotateX && d.kind != DofKind::RotateY && d.kind != DofKind::RotateZ) continue;
+          // frame = parent * before * R_k(angle) * after
+          Eigen::Matrix3d before = Eigen::Matrix3d::Identity(), after = Eigen::Matrix3d::Identity();
+          const int first = kin.dofBegin(j);
+          for (std::size_t m = 0; m < dofs.size(); ++m) {
+            const Eigen::Matrix3d r = SkeletonKinematics::rotation(dofs[m].kind, pose[first + static_cast<int>(m)]);
+            if (m < k) before = before * r;
+            if (m > k) after = after * r;
+          }
+          const Eigen::Vector3d tail = after * local;
+          const glm::vec3 color = axisColor(d.kind);
+          constexpr int kSegments = 24;
+          const double radius = 0.4 * length;
+          glm::vec3 previous{};
+          for (int s = 0; s <= kSegments; ++s) {
+            const double angle = d.min + (d.max - d.min) * s / kSegments;
+            const glm::vec3 p = toGlm(centre + radius * (parent * before * SkeletonKinematics::rotation(d.kind, angle) * tail));
+            if (s > 0) {
+              lines.push_back({previous, color});
+              lines.push_back({p, color});
+            }
+            if (s == 0 || s == kSegments) {
+              lines.push_back({toGlm(centre), color * 0.6f});
+              lines.push_back({p, color * 0.6f});
+            }
+            previous = p;
+          }
+        }
+      }
+    }
+  }
+  limits_.upload(lines);
 }
 
 void View3DPanel::updateSkeleton(const SkeletonResult& skeleton) {
@@ -228,6 +400,7 @@ void View3DPanel::render(int width, int height) {
   points_program_.set("near_m", near_m_);
   points_program_.set("far_m", far_m_);
   points_program_.set("point_size", point_size_);
+  points_program_.set("use_color", color_by_ == 1 ? 1 : 0);
   cloud_.draw(GL_POINTS);
   if (skeleton_.count() > 0) {
     // On top of the cloud: the skeleton sits inside the body's surface.
@@ -235,6 +408,7 @@ void View3DPanel::render(int width, int height) {
     lines_program_.use();
     lines_program_.set("mvp", mvp);
     skeleton_.draw(GL_LINES);
+    if (limits_.count() > 0) limits_.draw(GL_LINES);
   }
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_PROGRAM_POINT_SIZE);
