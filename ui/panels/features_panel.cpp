@@ -164,7 +164,7 @@ void FeaturesPanel::drawTable(const FrameResult& r) const {
     ImGui::TextUnformatted(labelOf(r, t.id).c_str());
     ImGui::TableNextColumn();
     const TrackVerdict* v = r.skeleton.verdictOf(t.id);
-    ImGui::TextUnformatted(v ? verdictSummary(*v).c_str() : "-");
+    ImGui::TextUnformatted(v ? verdictSummary(*v).c_str() : "not classified: no user to fit");
     if (ImGui::IsItemHovered()) verdictTooltip(r, t);
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(t.state == TrackState::Measured ? "measured" : "extrapolated");

@@ -73,7 +73,12 @@ std::string verdictSummary(const TrackVerdict& verdict) {
   const FeatureRole role = verdict.summaryRole();
   if (role == FeatureRole::None) return "not classified";
   // Nothing but taken roles: say so once, not for the first role.
-  if (verdict.check(role).reason == VerdictReason::RoleTaken) return "every role is taken";
+  const VerdictReason reason = verdict.check(role).reason;
+  if (reason == VerdictReason::RoleTaken) return "every role is taken";
+  // Reasons that stopped every role alike need no role.
+  if (reason == VerdictReason::NoTorso || reason == VerdictReason::Extrapolated ||
+      reason == VerdictReason::WaitsForHead)
+    return reasonText(role, verdict.check(role));
   return roleCheckText(role, verdict.check(role));
 }
 
