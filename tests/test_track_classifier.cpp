@@ -211,6 +211,22 @@ TEST(TrackVerdicts, MotionRuleSaysTooSlow) {
   EXPECT_NEAR(manipulator.check(3, Role::Effector).limit, 0.08, 1e-6);
 }
 
+TEST(TrackVerdicts, AHandLabelThatGivesWaySaysWhyOnItsNewCheck) {
+  // Facing the camera, the person's left is +x. Track 2 holds the left hand
+  // but lies 0.2 m to the person's right; track 3 waits free on the left.
+  const std::vector<Track> tracks = {track(1, {0, -0.5f, 0}), track(2, {-0.2f, -0.1f, 0}, 20, 0.5f),
+                                     track(3, {0.5f, -0.1f, 0}, 20, 0.7f)};
+  const Classified run =
+      classify(classifier(), "upper", tracks, torsoOnly(), {{1, Role::Head}, {2, Role::LeftHand}});
+  EXPECT_EQ(run.check(1, Role::Head).reason, R::Kept);
+  EXPECT_EQ(run.verdict(3).role, Role::LeftHand);
+  EXPECT_EQ(run.check(3, Role::LeftHand).reason, R::Chosen);
+  const RoleCheck& gave = run.check(2, Role::LeftHand);
+  EXPECT_EQ(gave.reason, R::WrongSide);
+  EXPECT_NEAR(gave.value, 0.2, 1e-6);  // to the person's right
+  EXPECT_EQ(run.verdict(2).role, Role::RightHand);
+}
+
 TEST(TrackVerdicts, TheVectorIsReusedFrameToFrame) {
   const std::vector<Track> tracks = {track(1, {0, -0.5f, 0}), track(2, {0.5f, -0.1f, 0})};
   const TrackClassifier c = classifier();

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <utility>
 #include <numbers>
+#include <utility>
 
 #include <Eigen/Geometry>
 #include <glm/gtc/matrix_transform.hpp>
@@ -109,9 +109,10 @@ void View3DPanel::drawContents(UiContext& ctx) {
   ImGui::SetNextItemWidth(90);
   if (ImGui::SliderFloat("point size", &point_size_, 1.0f, 6.0f, "%.0f px")) dirty_ = true;
   ImGui::SetNextItemWidth(90);
-  const bool recolor = ImGui::Combo("colour", &color_by_, "by depth\0by user\0") || std::exchange(recolor_, false);
+  const bool from_script = std::exchange(recolor_, false);
+  const bool recolor = ImGui::Combo("colour", &color_by_, "by depth\0by user\0") || from_script;
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("By user: the segment's user map; the tracked user green, other users by id, the rest grey.");
+    ImGui::SetTooltip("By user: the segment's user map; the tracked user dark green, other users by id, the rest grey.");
   ImGui::SameLine();
   if (ImGui::Checkbox("limits", &show_limits_) && ctx.result) {
     updateLimits(ctx.result->skeleton);
