@@ -15,7 +15,7 @@ __attribute__((format(printf, 1, 2))) std::string format(const char* pattern, ..
   return buffer;
 }
 
-std::string reasonText(FeatureRole role, const RoleCheck& c) {
+std::string reasonText(const RoleCheck& c) {
   const double v = c.value, l = c.limit;
   using R = VerdictReason;
   using K = VerdictRanking;
@@ -32,9 +32,7 @@ std::string reasonText(FeatureRole role, const RoleCheck& c) {
     case R::TooFarXZ: return format("%.2f m from the torso in XZ, at most %.2f", v, l);
     case R::TooLow: return format("too low: %.2f m below the torso, at most %.2f", v, l);
     case R::NotBelowTorso: return format("not beneath the torso: %.2f m below it, needs %.2f", v, l);
-    case R::WrongSide:
-      return format("wrong side for %s: %.2f m to the person's %s", std::string(featureRoleName(role)).c_str(),
-                    v < 0 ? -v : v, v < 0 ? "left" : "right");
+    case R::WrongSide: return format("wrong side: %.2f m to the person's %s", v < 0 ? -v : v, v < 0 ? "left" : "right");
     case R::NearCentre: return format("%.2f m from the centre along the body, needs %.2f", v, l);
     case R::TooSlow: return format("too still: summed speed %.3f, needs %.3f", v, l);
     case R::TooSlowNow: return format("too slow now: %.3f m/frame, needs %.3f", v, l);
@@ -64,7 +62,7 @@ std::string reasonText(FeatureRole role, const RoleCheck& c) {
 }  // namespace
 
 std::string roleCheckText(FeatureRole role, const RoleCheck& check) {
-  const std::string reason = reasonText(role, check);
+  const std::string reason = reasonText(check);
   if (reason.empty()) return {};
   return std::string(featureRoleName(role)) + ": " + reason;
 }
@@ -78,7 +76,7 @@ std::string verdictSummary(const TrackVerdict& verdict) {
   // Reasons that stopped every role alike need no role.
   if (reason == VerdictReason::NoTorso || reason == VerdictReason::Extrapolated ||
       reason == VerdictReason::WaitsForHead)
-    return reasonText(role, verdict.check(role));
+    return reasonText(verdict.check(role));
   return roleCheckText(role, verdict.check(role));
 }
 

@@ -154,10 +154,9 @@ void View3DPanel::drawContents(UiContext& ctx) {
   // Which floor is drawn.
   char floor_label[128];
   if (fitted_floor_)
-    std::snprintf(floor_label, sizeof floor_label, "floor: fitted, %.2f m below, tilt %.0f deg", floor_height_,
-                  floor_tilt_);
+    std::snprintf(floor_label, sizeof floor_label, "floor: fitted, %.2f m below, %.0f deg", floor_height_, floor_tilt_);
   else
-    std::snprintf(floor_label, sizeof floor_label, "floor: level grid 1.2 m below (not fitted)");
+    std::snprintf(floor_label, sizeof floor_label, "floor: grid 1.2 m below (not fitted)");
   list->AddText(ImVec2(origin.x + 6, origin.y + static_cast<float>(height) - ImGui::GetTextLineHeight() - 4),
                 fitted_floor_ ? IM_COL32(140, 220, 160, 255) : IM_COL32(170, 170, 180, 255), floor_label);
 }
