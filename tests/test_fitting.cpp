@@ -9,7 +9,6 @@
 #include "core/fitting/pose_problem.h"
 #include "core/fitting/skeleton_fitter.h"
 #include "core/fitting/skeleton_model.h"
-#include "core/fitting/track_classifier.h"
 #include "core/io/depth_png.h"
 #include "core/params/param_table.h"
 #include "core/pipeline/pipeline.h"
@@ -498,63 +497,6 @@ TEST(SkeletonFitting, WalkingSideOnTheNearHandIsTheRightOne) {
   }
 }
 
-// Hand-made tracks for the classifier: a person facing the camera at 2.5 m,
-// torso at the origin's x; the person's right is the image's left (-x).
-Track handTrack(int id, float x, float y, float geodesic) {
-  Track t;
-  t.id = id;
-  t.age = 30;
-  t.geodesic = geodesic;
-  t.position = {x, y, 2.5f};
-  t.relative = {x, y, 0};
-  return t;
-}
-
-TrackLabels classifyHands(const std::vector<Track>& tracks, TrackLabels labels) {
-  FeatureSet features;
-  features.has_torso = true;
-  features.torso = {0, 0, 2.5f};
-  TrackClassifier classifier;
-  classifier.setParams({});
-  const std::vector<FeatureRole> roles = {FeatureRole::LeftHand, FeatureRole::RightHand};
-  classifier.classify(roles, features, tracks, 1.0, Eigen::Vector3d(0, 0, -1), labels);
-  return labels;
-}
-
-FeatureRole roleOf(const TrackLabels& labels, int id) {
-  for (const auto& [track, role] : labels)
-    if (track == id) return role;
-  return FeatureRole::None;
-}
-
-// A label given while the hands were crossed sits on the other hand once
-// they part (synthetic:cross_arms, frame 200): it gives way to the free hand
-// waiting on its side. Crossed hands with no free hand keep their labels.
-TEST(TrackClassification, AHandLabelAcrossTheBodyGivesWayToTheHandOnItsSide) {
-  const Track left_hand_labelled_right = handTrack(1, 0.25f, 0.2f, 1.0f);
-  const Track free_right_hand = handTrack(2, -0.25f, 0.2f, 1.0f);
-  const TrackLabels before = {{1, FeatureRole::RightHand}};
-  const TrackLabels after = classifyHands({left_hand_labelled_right, free_right_hand}, before);
-  EXPECT_EQ(roleOf(after, 2), FeatureRole::RightHand);
-  EXPECT_EQ(roleOf(after, 1), FeatureRole::LeftHand);
-
-  const TrackLabels crossed = {{1, FeatureRole::RightHand}, {2, FeatureRole::LeftHand}};
-  EXPECT_EQ(classifyHands({left_hand_labelled_right, free_right_hand}, crossed), crossed);
-  // Across by less than the margin (hands together in front): kept.
-  EXPECT_EQ(roleOf(classifyHands({handTrack(1, 0.05f, 0.2f, 1.0f), free_right_hand}, before), 1),
-            FeatureRole::RightHand);
-}
-
-// A label on the shoulder's bump (taken while the hand lay against the body)
-// gives way to a free track on the same side much farther along the body:
-// the hand hanging free. A track only a little farther does not take it.
-TEST(TrackClassification, AHandLabelGivesWayToAFreeTrackMuchFartherAlongTheBody) {
-  const Track shoulder = handTrack(1, 0.2f, -0.45f, 0.66f);
-  const TrackLabels before = {{1, FeatureRole::LeftHand}};
-  EXPECT_EQ(roleOf(classifyHands({shoulder, handTrack(2, 0.28f, 0.25f, 1.1f)}, before), 2), FeatureRole::LeftHand);
-  EXPECT_EQ(classifyHands({shoulder, handTrack(2, 0.28f, 0.25f, 0.8f)}, before), before);
-}
-
 // After the arms uncross (synthetic:cross_arms from frame 215 on, arms hanging):
 // both hands on their own side again. Before the hand-over the right hand
 // was 54 cm off and the left 64 cm.
@@ -574,6 +516,28 @@ TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
     SCOPED_TRACE(j.name);
     EXPECT_GT(j.visible, 10);
     EXPECT_LT(j.medianError(), 0.06);
+  }
+}
+
+// Above the manual's 0.3 m search radius the fit fell off a cliff (55 cm
+// mean on synthetic:still at 0.35 m): a long-lived bump just above the torso
+// took the head, and a hand's id moved to a foot. Both rules are in the
+// classifier now; the clip stays where the default puts it.
+TEST(SkeletonFitting, AWiderTrackingSearchRadiusKeepsTheFit) {
+  for (const double radius : {0.35, 0.5}) {
+    SCOPED_TRACE(radius);
+    ParamSet params;
+    params.tracking.search_radius = radius;
+    auto source = openSource("synthetic:still", params);
+    Pipeline pipeline(params, source->info().intrinsics);
+    JointScorer scorer;
+    Frame frame;
+    FrameResult r;
+    while (source->read(frame)) {
+      pipeline.process(frame, r);
+      scorer.add(r.index, r.skeleton, *r.truth);
+    }
+    EXPECT_LT(100 * scorer.summary().overall.meanError(), 6.5);
   }
 }
 

@@ -240,5 +240,65 @@ TEST(TrackVerdicts, TheVectorIsReusedFrameToFrame) {
   EXPECT_EQ(verdicts.size(), 2u);
 }
 
+Role roleOf(const TrackLabels& labels, int id) {
+  for (const auto& [track, role] : labels)
+    if (track == id) return role;
+  return Role::None;
+}
+
+TrackLabels hands(const std::vector<Track>& tracks, TrackLabels labels) {
+  return classify(classifier(), "simple", tracks, torsoOnly(), std::move(labels)).labels;
+}
+
+// A label given while the hands were crossed sits on the other hand once
+// they part (synthetic:cross_arms, frame 200): it gives way to the free hand
+// waiting on its side. Crossed hands with no free hand keep their labels.
+TEST(HandLabels, AHandLabelAcrossTheBodyGivesWayToTheHandOnItsSide) {
+  const Track head = track(9, {0, -0.7f, 0}), left_hand_labelled_right = track(1, {0.25f, 0.2f, 0}, 30, 1.0f);
+  const Track free_right_hand = track(2, {-0.25f, 0.2f, 0}, 30, 1.0f);
+  const TrackLabels before = {{9, Role::Head}, {1, Role::RightHand}};
+  const TrackLabels after = hands({head, left_hand_labelled_right, free_right_hand}, before);
+  EXPECT_EQ(roleOf(after, 2), Role::RightHand);
+  EXPECT_EQ(roleOf(after, 1), Role::LeftHand);
+
+  const TrackLabels crossed = {{9, Role::Head}, {1, Role::RightHand}, {2, Role::LeftHand}};
+  EXPECT_EQ(hands({head, left_hand_labelled_right, free_right_hand}, crossed), crossed);
+  // Across by less than the margin (hands together in front): kept.
+  EXPECT_EQ(roleOf(hands({head, track(1, {0.05f, 0.2f, 0}, 30, 1.0f), free_right_hand}, before), 1), Role::RightHand);
+}
+
+// A label on the shoulder's bump (taken while the hand lay against the body)
+// gives way to a free track on the same side much farther along the body:
+// the hand hanging free. A track only a little farther does not take it.
+TEST(HandLabels, AHandLabelGivesWayToAFreeTrackMuchFartherAlongTheBody) {
+  const Track head = track(9, {0, -0.7f, 0}), shoulder = track(1, {0.2f, -0.45f, 0}, 30, 0.66f);
+  const TrackLabels before = {{9, Role::Head}, {1, Role::LeftHand}};
+  EXPECT_EQ(roleOf(hands({head, shoulder, track(2, {0.28f, 0.25f, 0}, 30, 1.1f)}, before), 2), Role::LeftHand);
+  EXPECT_EQ(hands({head, shoulder, track(2, {0.28f, 0.25f, 0}, 30, 0.8f)}, before), before);
+}
+
+// With a wider tracking.search_radius the tracker can move a hand's id to a
+// foot: a hand label on a track far below the hands' height limit is dropped.
+TEST(HandLabels, AHandLabelOnAFootIsDropped) {
+  const Track head = track(9, {0, -0.7f, 0});
+  const TrackLabels before = {{9, Role::Head}, {1, Role::LeftHand}};
+  EXPECT_EQ(roleOf(hands({head, track(1, {0.17f, 0.87f, 0}, 30, 1.2f)}, before), 1), Role::None);
+  EXPECT_EQ(roleOf(hands({head, track(1, {0.17f, 0.35f, 0}, 30, 1.2f)}, before), 1), Role::LeftHand);
+}
+
+// By geometry the head is the track nearest the torso in XZ among those well
+// above it: a bump just above the torso (a shoulder, an elbow) that is nearer
+// in XZ does not take the head (with search_radius 0.35 such a track lived
+// long enough and did, and the whole fit went 55 cm off on synthetic:still).
+TEST(HeadLabel, ABumpJustAboveTheTorsoIsNotTheHead) {
+  const std::vector<Track> tracks = {track(1, {0.0f, -0.05f, 0.0f}), track(2, {0.08f, -0.7f, 0.05f})};
+  const Classified run = classify(classifier(), "upper", tracks);
+  EXPECT_EQ(roleOf(run.labels, 2), Role::Head);
+  const RoleCheck& bump = run.check(1, Role::Head);
+  EXPECT_EQ(bump.reason, R::NotAboveTorso);
+  EXPECT_NEAR(bump.value, 0.05, 1e-6);
+  EXPECT_NEAR(bump.limit, 0.3, 1e-6);
+}
+
 }  // namespace
 }  // namespace opensf

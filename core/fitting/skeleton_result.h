@@ -58,7 +58,7 @@ enum class VerdictReason : std::uint8_t {
   WaitsForHead,      // hands wait for the head
   TooYoung,          // value: age, limit: the role's min lifetime (frames)
   TooFast,           // head: value: mean speed, limit: the max (m/frame)
-  NotAboveTorso,     // head: value: height above the torso (m, <= 0)
+  NotAboveTorso,     // head: value: height above the torso (m), limit: the least it needs
   TooFarXZ,          // head: value: XZ distance to the torso, limit: the max (m)
   TooLow,            // hand/end: value: metres below the torso, limit: the tolerance
   NotBelowTorso,     // foot: value: metres below the torso, limit: the tolerance

@@ -29,11 +29,17 @@ const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks
 }
 
 constexpr double kGeometricHeadReach = 2.5;
+// The head lies at least this far above the torso (metres, reference size)
+// when classified by geometry.
+constexpr double kHeadMinHeight = 0.3;
 // A hand this far across the body (metres, reference size) is on the wrong side.
 constexpr double kClearlyAcross = 0.12;
 // A free track this much farther from the centre along the body (metres,
 // reference size) is the hand rather than the labelled one.
 constexpr double kClearlyFarther = 0.25;
+// A hand label's track this far below the hands' height limit (metres,
+// reference size) is on a foot.
+constexpr double kClearlyBelow = 0.2;
 
 bool isLeft(FeatureRole r) { return r == FeatureRole::LeftHand || r == FeatureRole::LeftFoot; }
 
@@ -142,7 +148,10 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
       if (why.fails(t, kHead, t.mean_speed > c.head_max_mean_speed, VerdictReason::TooFast, t.mean_speed,
                     c.head_max_mean_speed))
         continue;
-      if (why.fails(t, kHead, t.relative.y() >= 0, VerdictReason::NotAboveTorso, -t.relative.y())) continue;  // above the torso
+      // Well above the torso: a bump near it (a shoulder, an elbow) must
+      // not win by being nearest in XZ.
+      const double min_height = params_.by_motion ? 0.0 : kHeadMinHeight * size;
+      if (why.fails(t, kHead, -t.relative.y() <= min_height, VerdictReason::NotAboveTorso, -t.relative.y(), min_height)) continue;
       const double xz = std::hypot(t.relative.x(), t.relative.z());
       if (why.fails(t, kHead, xz > xz_limit, VerdictReason::TooFarXZ, xz, xz_limit)) continue;
       if (params_.by_motion)
@@ -200,6 +209,11 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     const Track* held = trackOf(labels, tracks, role);
     if (!held || held->state != TrackState::Measured) continue;
+    // Far below where a hand can be: the tracker moved the id to a foot.
+    if (held->relative.y() > c.hand_torso_height_tolerance + kClearlyBelow * size) {
+      std::erase_if(labels, [&](const auto& l) { return l.second == role; });
+      continue;
+    }
     const bool held_across = sideOf(role, *held) < -across;
     const bool better_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
       if (!handCandidate(role, t, silent)) return false;

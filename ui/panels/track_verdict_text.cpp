@@ -28,7 +28,7 @@ std::string reasonText(const RoleCheck& c) {
     case R::WaitsForHead: return "hands wait for the head";
     case R::TooYoung: return format("too young: %.0f of %.0f frames", v, l);
     case R::TooFast: return format("too fast: mean speed %.3f m/frame, at most %.3f", v, l);
-    case R::NotAboveTorso: return format("not above the torso (%.2f m below it)", -v);
+    case R::NotAboveTorso: return format("not high enough: %.2f m above the torso, needs more than %.2f", v, l);
     case R::TooFarXZ: return format("%.2f m from the torso in XZ, at most %.2f", v, l);
     case R::TooLow: return format("too low: %.2f m below the torso, at most %.2f", v, l);
     case R::NotBelowTorso: return format("not beneath the torso: %.2f m below it, needs %.2f", v, l);
