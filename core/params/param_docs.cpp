@@ -1,5 +1,6 @@
 #include "core/params/param_docs.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -34,13 +35,15 @@ std::string parameterTableText() {
   ParamSet defaults;
   ParamTable table(defaults);
   std::ostringstream os;
+  std::size_t key_width = 0;  // the longest key and two spaces, so no key runs into its value
+  for (const auto& e : table.entries()) key_width = std::max(key_width, e.spec.key.size() + 2);
   std::string group;
   for (const auto& e : table.entries()) {
     if (e.spec.group != group) {
       group = e.spec.group;
       os << (os.tellp() > 0 ? "\n" : "") << "[" << group << "]\n";
     }
-    os << "  " << std::left << std::setw(48) << e.spec.key << std::setw(12)
+    os << "  " << std::left << std::setw(static_cast<int>(key_width)) << e.spec.key << std::setw(12)
        << formatParamValue(readRef(e.ref)) << std::setw(8) << e.spec.unit << rangeOf(e.spec)
        << status(e.spec) << "\n";
   }
