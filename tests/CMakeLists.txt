@@ -34,8 +34,8 @@ target_compile_definitions(opensf_tests PRIVATE
 gtest_discover_tests(opensf_tests DISCOVERY_TIMEOUT 60)
 
 # Allocations per frame in steady state (issue #5): a binary of its own, as it
-# interposes malloc (the CLI's counter) for everything it runs; it skips under
-# the sanitizers, which own malloc.
+# interposes malloc (the CLI's counter) for everything it runs; under the
+# sanitizers, which own malloc, it counts through their allocator hook.
 add_executable(opensf_alloc_tests test_allocations.cpp test_support.cpp
   ${PROJECT_SOURCE_DIR}/app/cli/allocation_counter.cpp ${PROJECT_SOURCE_DIR}/app/cli/stage_allocations.cpp)
 target_include_directories(opensf_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)

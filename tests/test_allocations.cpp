@@ -1,8 +1,9 @@
 // Issue #5: no heap allocation per frame in steady state, segmentation
-// through feature tracking. This binary interposes malloc (the opensf CLI's
-// counter, app/cli/allocation_counter.cpp), so operator new and OpenCV's
-// buffers are both counted. It counts allocations, it times nothing. Under a
-// sanitizer the sanitizer owns malloc and the tests skip.
+// through feature tracking. This binary counts with the opensf CLI's counter
+// (app/cli/allocation_counter.cpp): an interposed malloc in plain builds, the
+// sanitizer's allocator hook under ASan (so ./dev test runs it), so operator
+// new and OpenCV's buffers are both counted. It counts allocations, it times
+// nothing.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -41,7 +42,7 @@ std::array<std::uint64_t, 4> countSteadyState(cli::StageAllocations& stages, con
 
 #define OPENSF_REQUIRE_COUNTING()                                                                        \
   if (!cli::allocationCountingEnabled())                                                                 \
-  GTEST_SKIP() << "allocations are not counted in a sanitizer build (the sanitizer owns malloc)"
+  GTEST_SKIP() << "allocations are not counted in this build (no glibc malloc to interpose, no sanitizer hook)"
 
 TEST(SteadyState, CountingSeesOpenCvAndOperatorNew) {
   OPENSF_REQUIRE_COUNTING();

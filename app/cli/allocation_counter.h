@@ -1,9 +1,10 @@
 #pragma once
-// Counts heap allocations made by the calling thread, for `opensf bench`.
-// The opensf binary interposes malloc and friends (allocation_counter.cpp),
-// so every allocation is seen: operator new, OpenCV's cv::fastMalloc, C code.
-// Sanitizer builds keep their own allocator and count nothing
-// (allocationCountingEnabled() is false there).
+// Counts heap allocations made by the calling thread, for `opensf bench` and
+// the steady-state allocation test. Every allocation is seen: operator new,
+// OpenCV's cv::fastMalloc, C code. The opensf binary interposes malloc and
+// friends (allocation_counter.cpp); sanitizer builds count through the
+// sanitizer's allocator hook instead. allocationCountingEnabled() is false
+// only where neither works (not glibc, or no hook slot left).
 #include <cstdint>
 
 namespace opensf::cli {

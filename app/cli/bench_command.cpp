@@ -143,7 +143,7 @@ void runBench(const BenchOptions& options) {
   const double fps_pipeline = pipeline_ms.mean > 0 ? 1000.0 / pipeline_ms.mean : 0;
   const double fps_total = total_ms.mean > 0 ? 1000.0 / total_ms.mean : 0;
   const double rss = peakResidentMiB();
-  const char* no_count = "not counted: sanitizer build (ASan owns malloc; use the Release build)";
+  const char* no_count = "not counted in this build (no glibc malloc to interpose, no sanitizer hook)";
 
   if (options.format == "json") {
     nlohmann::json j = {{"input", options.input},

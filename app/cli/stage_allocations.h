@@ -2,8 +2,8 @@
 // The pipeline's first four stages (segmentation, geodesic map, features,
 // tracking) run one by one on the same frames, each stage's heap allocations
 // counted apart (Pipeline::process has no per-stage hook). For `opensf bench`
-// and the steady-state allocation test; counts are zero where
-// allocationCountingEnabled() is false.
+// and the steady-state allocation test (plain and sanitizer builds alike);
+// counts are zero where allocationCountingEnabled() is false.
 #include <array>
 #include <cstdint>
 #include <vector>
