@@ -40,6 +40,7 @@ add_library(opensf_core STATIC
   fitting/nearest_body_points.cpp
   fitting/pose_problem.cpp
   fitting/skeleton_fitter.cpp
+  eval/feature_scoring.cpp
   eval/joint_scoring.cpp
   pipeline/pipeline.cpp
   pipeline/pixel_explanation.cpp

@@ -91,6 +91,11 @@ assert d["peak_resident_mib"] > 0 and d["fps"]["pipeline"] > 0
 a = d["pipeline_allocations_per_frame"]
 assert (isinstance(a, dict) and a["median"] >= 0) == d["allocation_counting"], a
 PY
+expect_ok "eval --features json" "$OPENSF" eval --input synthetic:still --frames 130 --features --format json
+python3 -c "
+import json; d=json.load(open('$TMP/out')); names=[e['extremity'] for e in d['extremities']]
+assert names==['head_top','left_hand_tip','right_hand_tip','left_toe','right_toe'], names
+assert d['overall']['visible_frames']>0 and 0<=d['overall']['within_10cm']<=1" || bad "eval --features json: $(head -c 300 "$TMP/out")"
 expect_error "bench --frames 0" "--frames" "$OPENSF" bench --input synthetic:still --frames 0
 expect_error "bench on a missing source" "does not exist" "$OPENSF" bench --input "$TMP/none"
 if [ -d "$SHARED/data/real/skeltrack" ]; then

@@ -1,6 +1,7 @@
 // Joint scoring: a perfect tracker scores zero, a shifted one its shift.
 #include <gtest/gtest.h>
 
+#include "core/eval/feature_scoring.h"
 #include "core/eval/joint_scoring.h"
 #include "core/sources/source_factory.h"
 
@@ -60,6 +61,56 @@ TEST(JointScoring, NotTrackedJointsAreMissesNotErrors) {
   EXPECT_EQ(e.overall.detected, 0);
   EXPECT_EQ(e.overall.within10(), 0.0);
   EXPECT_EQ(e.first_full_skeleton, -1);
+}
+
+// Feature scoring on hand-made frames: one extremity, features and tracks given.
+GroundTruth oneExtremity(bool visible) {
+  GroundTruth truth;
+  truth.extremities.push_back({.name = "left_hand_tip", .position = {0.5f, 0, 2}, .visible = visible});
+  return truth;
+}
+
+// A frame with one feature at `at` and a track `id` measured on it.
+void addFrame(FeatureScorer& scorer, std::int64_t index, const Eigen::Vector3f& at, int id, bool visible = true) {
+  FeatureSet features;
+  features.points.push_back({});
+  features.points.back().position = at;
+  Track track;
+  track.id = id;
+  track.feature = 0;
+  scorer.add(index, features, {track}, oneExtremity(visible));
+}
+
+TEST(FeatureScoring, WithinTenCentimetresAndTheIdsThatServed) {
+  const Eigen::Vector3f tip(0.5f, 0, 2);
+  FeatureScorer scorer;
+  addFrame(scorer, 0, tip, 1);
+  addFrame(scorer, 1, tip + Eigen::Vector3f(0, 0.09f, 0), 1);
+  addFrame(scorer, 2, tip + Eigen::Vector3f(0, 0.11f, 0), 1);  // too far: a miss, no id
+  addFrame(scorer, 3, tip, 2);                                  // another id in the same run
+  addFrame(scorer, 4, tip, 2, /*visible=*/false);               // occluded: not scored, ends the run
+  addFrame(scorer, 5, tip, 3);                                  // a new id after the occlusion is no change
+  addFrame(scorer, 6, tip, 3);
+  const FeatureEvalSummary e = scorer.summary();
+  ASSERT_EQ(e.extremities.size(), 1u);
+  const ExtremityScore& s = e.extremities[0];
+  EXPECT_EQ(s.visible, 6);
+  EXPECT_EQ(s.within, 5);
+  EXPECT_EQ(s.missed, std::vector<std::int64_t>{2});
+  EXPECT_EQ(s.runs, 2);
+  EXPECT_EQ(s.distinct_ids, 3);
+  EXPECT_EQ(s.id_changes, 1);
+  EXPECT_NEAR(s.medianNearest(), 0.0, 1e-6);
+  EXPECT_EQ(e.overall.within, 5);
+}
+
+TEST(FeatureScoring, NoFeatureIsAMiss) {
+  FeatureScorer scorer;
+  scorer.add(0, FeatureSet{}, {}, oneExtremity(true));
+  const ExtremityScore s = scorer.summary().extremities.at(0);
+  EXPECT_EQ(s.visible, 1);
+  EXPECT_EQ(s.within, 0);
+  EXPECT_TRUE(s.nearest.empty());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -140,6 +141,60 @@ TEST(Synthetic, RenderedJointsAreTheBodyInCameraCoordinates) {
     EXPECT_GT(j.position.z(), 1.5f);
     EXPECT_LT(j.position.z(), 4.0f);
   }
+}
+
+// On an ellipsoid's surface: the point's coordinates in its semi-axes have norm 1.
+bool onSomeEllipsoid(const PosedBody& body, const Eigen::Vector3f& p) {
+  for (const Ellipsoid& e : body.ellipsoids)
+    if (std::abs((e.axes.inverse() * (p - e.centre)).norm() - 1.0f) < 1e-3f) return true;
+  return false;
+}
+
+TEST(Synthetic, ExtremitiesAreWhereHeadHandsAndFeetEnd) {
+  // The head top, hand tips and toes lie on the surface, beyond their joint
+  // (seen from the pelvis): where a geodesic extremum is, not the joint centre.
+  auto source = openSyntheticSource("synthetic:t_pose", smallParams());
+  Frame frame;
+  const std::int64_t i = posedFrame(source->clip());
+  source->render(i, frame);
+  const PosedBody body = source->bodyAt(i);
+  ASSERT_EQ(frame.truth->extremities.size(), static_cast<std::size_t>(kExtremityCount));
+  const Eigen::Vector3f pelvis = body.joint(Joint::Pelvis);
+  for (int k = 0; k < kExtremityCount; ++k) {
+    const auto e = static_cast<Extremity>(k);
+    const JointTruth& t = frame.truth->extremities[k];
+    SCOPED_TRACE(t.name);
+    EXPECT_EQ(t.name, extremityName(e));
+    EXPECT_LT((t.position - source->renderer().worldToCamera(body.extremity(e))).norm(), 1e-6f);
+    EXPECT_TRUE(onSomeEllipsoid(body, body.extremity(e)));
+    const Eigen::Vector3f& joint = body.joint(extremityJoint(e));
+    const float beyond = (body.extremity(e) - pelvis).norm() - (joint - pelvis).norm();
+    EXPECT_GT(beyond, 0.05f);  // the toe points forward, the head top and hand tips outward
+    EXPECT_LT((body.extremity(e) - joint).norm(), 0.25f);
+    EXPECT_TRUE(t.visible);  // standing in the T pose, facing the camera
+  }
+  EXPECT_GT(body.extremity(Extremity::HeadTop).y(), body.joint(Joint::Head).y() + 0.1f);
+  // The empty room: nothing visible.
+  source->render(0, frame);
+  for (const JointTruth& t : frame.truth->extremities) EXPECT_FALSE(t.visible) << t.name;
+}
+
+TEST(Synthetic, HandTipBehindTheBodyIsNotVisible) {
+  // Turning, the person is side-on at times: the far hand is behind the
+  // torso then while the near one is seen.
+  auto source = openSyntheticSource("synthetic:turn", smallParams());
+  Frame frame;
+  int one_hidden = 0, both_seen = 0;
+  for (std::int64_t i = 1; i < source->info().frame_count; i += 3) {
+    source->render(i, frame);
+    const auto& tips = frame.truth->extremities;
+    const bool left = tips[static_cast<int>(Extremity::LeftHandTip)].visible;
+    const bool right = tips[static_cast<int>(Extremity::RightHandTip)].visible;
+    one_hidden += left != right;
+    both_seen += left && right;
+  }
+  EXPECT_GT(one_hidden, 5);
+  EXPECT_GT(both_seen, 5);
 }
 
 TEST(Synthetic, EveryClipStartsWithTheEmptyRoom) {

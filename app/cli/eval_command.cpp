@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_common.h"
+#include "core/eval/feature_scoring.h"
 #include "core/eval/joint_scoring.h"
 #include "core/sources/source_factory.h"
 #include "core/synthetic/motion_clip.h"
@@ -34,6 +35,7 @@ double median(std::vector<double> v) {
 
 struct Evaluation {
   EvalSummary summary;
+  FeatureEvalSummary features;
   double fitting_ms = 0;  // median over frames with a fitted skeleton
 };
 
@@ -41,6 +43,7 @@ Evaluation evaluate(const std::string& input, const ParamSet& params, long long 
                     std::ostream* errors = nullptr) {
   const auto source = openSource(input, params);
   JointScorer scorer;
+  FeatureScorer feature_scorer;
   bool any_truth = false;
   std::vector<double> fitting_ms;
   trackFrames(*source, params, frames, [&](const FrameResult& r) {
@@ -48,11 +51,79 @@ Evaluation evaluate(const std::string& input, const ParamSet& params, long long 
     if (!r.truth) return;
     any_truth = true;
     scorer.add(r.index, r.skeleton, *r.truth);
+    feature_scorer.add(r.index, r.features, r.tracks, *r.truth);
     if (errors) writeErrors(*errors, r);
   });
   if (!any_truth)
     throw Error("'" + input + "' has no ground truth: eval needs a synthetic clip or a recording made from one");
-  return {scorer.summary(), median(std::move(fitting_ms))};
+  return {scorer.summary(), feature_scorer.summary(), median(std::move(fitting_ms))};
+}
+
+// --- feature points against the extremities (issue 5) ---
+
+constexpr double kFeatureTarget = 0.95;  // issue 5: in at least 95% of visible frames
+
+nlohmann::json toJson(const ExtremityScore& s) {
+  return {{"extremity", s.name}, {"visible_frames", s.visible}, {"within_10cm", s.withinRate()},
+          {"median_nearest_m", s.medianNearest()}, {"visible_runs", s.runs}, {"distinct_track_ids", s.distinct_ids},
+          {"track_id_changes", s.id_changes}};
+}
+
+nlohmann::json toJson(const FeatureEvalSummary& e) {
+  nlohmann::json extremities = nlohmann::json::array();
+  for (const auto& s : e.extremities) {
+    nlohmann::json j = toJson(s);
+    j["missed_frames"] = s.missed;
+    extremities.push_back(j);
+  }
+  return {{"frames", e.frames}, {"extremities", extremities}, {"overall", toJson(e.overall)}};
+}
+
+// "3-7, 12, 20-21": consecutive frame indices as ranges, at most `limit` of them.
+std::string frameRanges(const std::vector<std::int64_t>& frames, std::size_t limit = 12) {
+  std::string out;
+  std::size_t ranges = 0;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    if (ranges++ == limit) return out + ", ...";
+    if (!out.empty()) out += ", ";
+    out += std::to_string(frames[i]);
+    if (j > i) out += "-" + std::to_string(frames[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+void printFeatureHeader() {
+  std::printf("%-16s %7s %8s %8s %5s %5s %8s\n", "extremity", "visible", "<10cm", "med cm", "runs", "ids",
+              "changes");
+}
+
+void printFeatureRow(const ExtremityScore& s) {
+  std::printf("%-16s %7d %7.1f%% %8.1f %5d %5d %8d\n", s.name.c_str(), s.visible, 100 * s.withinRate(),
+              100 * s.medianNearest(), s.runs, s.distinct_ids, s.id_changes);
+}
+
+// One row per clip: the share within 10 cm per extremity, then the ids
+// pooled over the extremities.
+void printClipFeatureHeader(const FeatureEvalSummary& e) {
+  std::printf("%-14s", "clip");
+  for (const auto& s : e.extremities) std::printf(" %14s", s.name.c_str());
+  std::printf(" %7s %5s %5s %8s\n", "all", "runs", "ids", "changes");
+}
+
+void printClipFeatureRow(const std::string& clip, const FeatureEvalSummary& e) {
+  std::printf("%-14s", clip.c_str());
+  for (const auto& s : e.extremities) std::printf(" %13.1f%%", 100 * s.withinRate());
+  std::printf(" %6.1f%% %5d %5d %8d\n", 100 * e.overall.withinRate(), e.overall.runs, e.overall.distinct_ids,
+              e.overall.id_changes);
+}
+
+int belowTarget(const FeatureEvalSummary& e) {
+  return static_cast<int>(std::count_if(e.extremities.begin(), e.extremities.end(), [](const ExtremityScore& s) {
+    return s.visible > 0 && s.withinRate() < kFeatureTarget;
+  }));
 }
 
 nlohmann::json toJson(const JointScore& s) {
@@ -98,10 +169,13 @@ void addCommandEval(CLI::App& app) {
   auto skeleton = std::make_shared<std::string>();
   auto format = std::make_shared<std::string>("text");
   auto all_clips = std::make_shared<bool>(false);
+  auto features = std::make_shared<bool>(false);
   auto errors_file = std::make_shared<std::string>();
   auto options = std::make_shared<ParamOptions>();
   cmd->add_option("--input,-i", *input, "a source with ground truth (synthetic:CLIP or a recording of one)");
   cmd->add_flag("--all-clips", *all_clips, "score every built-in synthetic clip and print a table");
+  cmd->add_flag("--features", *features,
+                "score the feature points against the head top, hand tips and toes instead of the joints");
   cmd->add_option("--frames", *frames, "stop after this many frames (default: all)");
   cmd->add_option("--skeleton", *skeleton, "upper, lower, full, simple or manipulator (sets fitting.skeleton)");
   cmd->add_option("--errors", *errors_file, "also write every frame's joint errors to this CSV (--input only)");
@@ -121,6 +195,28 @@ void addCommandEval(CLI::App& app) {
       }
       const Evaluation ev = evaluate(*input, params, *frames, errors_file->empty() ? nullptr : &errors);
       const EvalSummary& e = ev.summary;
+      if (*features) {
+        const FeatureEvalSummary& f = ev.features;
+        if (f.extremities.empty())
+          throw Error("'" + *input + "' has no extremities in its ground truth (only synthetic clips have them)");
+        if (json) {
+          nlohmann::json doc = toJson(f);
+          doc["input"] = *input;
+          std::cout << doc.dump(1) << "\n";
+          return;
+        }
+        std::printf("feature points, %d frames\n", f.frames);
+        printFeatureHeader();
+        for (const auto& s : f.extremities) printFeatureRow(s);
+        printFeatureRow(f.overall);
+        for (const auto& s : f.extremities)
+          if (!s.missed.empty()) std::printf("missed %s: frames %s\n", s.name.c_str(), frameRanges(s.missed).c_str());
+        std::printf("%s: %.1f%% of visible extremity frames with a feature within 10 cm, %d of %zu extremities "
+                    "below 95%%; %d track ids over %d visible runs, %d id changes\n",
+                    input->c_str(), 100 * f.overall.withinRate(), belowTarget(f), f.extremities.size(),
+                    f.overall.distinct_ids, f.overall.runs, f.overall.id_changes);
+        return;
+      }
       if (json) {
         nlohmann::json doc = toJson(e);
         doc["input"] = *input;
@@ -139,12 +235,34 @@ void addCommandEval(CLI::App& app) {
     }
     nlohmann::json doc = {{"skeleton", params.fitting.skeleton}, {"clips", nlohmann::json::array()}};
     JointScore pooled{.name = "all clips"};
+    ExtremityScore pooled_features{.name = "all clips"};
+    int clips_below = 0;
     std::vector<double> clip_fitting_ms;
-    if (!json) printHeader("clip");
+    if (!json && !*features) printHeader("clip");
+    bool first_clip = true;
     for (const auto& clip : syntheticClips()) {
       const std::string name = "synthetic:" + clip.name;
       const Evaluation ev = evaluate(name, params, *frames);
       const EvalSummary& e = ev.summary;
+      if (*features) {
+        const FeatureEvalSummary& f = ev.features;
+        clips_below += belowTarget(f) > 0;
+        pooled_features.visible += f.overall.visible;
+        pooled_features.within += f.overall.within;
+        pooled_features.runs += f.overall.runs;
+        pooled_features.distinct_ids += f.overall.distinct_ids;
+        pooled_features.id_changes += f.overall.id_changes;
+        if (json) {
+          nlohmann::json c = toJson(f);
+          c["input"] = name;
+          doc["clips"].push_back(c);
+        } else {
+          if (first_clip) printClipFeatureHeader(f);
+          printClipFeatureRow(clip.name, f);
+        }
+        first_clip = false;
+        continue;
+      }
       clip_fitting_ms.push_back(ev.fitting_ms);
       JointScore row = e.overall;
       row.name = clip.name;
@@ -162,6 +280,19 @@ void addCommandEval(CLI::App& app) {
       pooled.within_10cm += row.within_10cm;
       pooled.swaps += row.swaps;
       pooled.errors.insert(pooled.errors.end(), row.errors.begin(), row.errors.end());
+    }
+    if (*features) {
+      if (json) {
+        doc.erase("skeleton");
+        doc["overall"] = toJson(pooled_features);
+        std::cout << doc.dump(1) << "\n";
+        return;
+      }
+      std::printf("all clips: %.1f%% of visible extremity frames with a feature within 10 cm, %d of %zu clips "
+                  "with an extremity below 95%%; %d track ids over %d visible runs, %d id changes\n",
+                  100 * pooled_features.withinRate(), clips_below, syntheticClips().size(),
+                  pooled_features.distinct_ids, pooled_features.runs, pooled_features.id_changes);
+      return;
     }
     if (json) {
       doc["overall"] = toJson(pooled);

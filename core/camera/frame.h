@@ -21,6 +21,10 @@ struct JointTruth {
 
 struct GroundTruth {
   std::vector<JointTruth> joints;
+  // Where the head, hands and feet end ("head_top", "left_hand_tip",
+  // "right_hand_tip", "left_toe", "right_toe"): what a geodesic feature point
+  // should find. Synthetic scenes only (recordings keep the joints).
+  std::vector<JointTruth> extremities;
   cv::Mat1b person_mask;  // optional; 255 = person pixel
 };
 

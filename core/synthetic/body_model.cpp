@@ -20,6 +20,9 @@ constexpr std::array<std::string_view, kPoseFieldCount> kPoseFieldNames = {
     "right_shoulder_flex", "right_shoulder_abduct", "right_shoulder_twist", "right_elbow",
     "left_hip_flex", "left_hip_abduct", "left_knee", "right_hip_flex", "right_hip_abduct", "right_knee"};
 
+constexpr std::array<std::string_view, kExtremityCount> kExtremityNames = {
+    "head_top", "left_hand_tip", "right_hand_tip", "left_toe", "right_toe"};
+
 using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
 
@@ -49,6 +52,19 @@ Eigen::Vector3f toFloat(const Vec3& v) { return v.cast<float>(); }
 }  // namespace
 
 std::string_view jointName(Joint joint) { return kJointNames[static_cast<int>(joint)]; }
+std::string_view extremityName(Extremity extremity) { return kExtremityNames[static_cast<int>(extremity)]; }
+
+Joint extremityJoint(Extremity extremity) {
+  switch (extremity) {
+    case Extremity::HeadTop: return Joint::Head;
+    case Extremity::LeftHandTip: return Joint::LeftHand;
+    case Extremity::RightHandTip: return Joint::RightHand;
+    case Extremity::LeftToe: return Joint::LeftFoot;
+    case Extremity::RightToe: return Joint::RightFoot;
+  }
+  return Joint::Head;
+}
+
 std::string_view poseFieldName(PoseField field) { return kPoseFieldNames[static_cast<int>(field)]; }
 
 int findPoseField(std::string_view name) {
@@ -149,29 +165,39 @@ PosedBody poseBody(const BodyDimensions& d, const BodyPose& p) {
     out.ellipsoids.push_back({world(centre), axes});
   };
 
+  // Where a piece ends: its ellipsoid's centre plus one semi-axis; the
+  // visibility sample lies 2 cm back toward the centre.
+  auto extremity = [&](Extremity e, const Vec3& centre, const Vec3& semi_axis) {
+    out.extremities[static_cast<int>(e)] = world(centre + semi_axis);
+    out.extremity_inside[static_cast<int>(e)] = world(centre + semi_axis * (1.0 - 0.02 / semi_axis.norm()));
+  };
+
   // Head and neck do not grow with build; the trunk and limbs do.
   ellipsoid(at(Joint::Head), head_frame, 0.076 * s, 0.112 * s, 0.095 * s);
+  extremity(Extremity::HeadTop, at(Joint::Head), head_frame * Vec3(0, 0.112 * s, 0));
   capsule(at(Joint::Neck), at(Joint::Head) - head_frame * Vec3(0, 0.07 * s, 0.01 * s), 0.052 * s);
   ellipsoid(at(Joint::Neck) + spine * Vec3(0, -0.16 * s, 0), spine, 0.165 * s * g, 0.15 * s, 0.105 * s * g);
   // The abdomen reaches down into the pelvis so the waist does not pinch.
   ellipsoid(at(Joint::Torso) - spine * Vec3(0, 0.04 * s, 0), spine, 0.145 * s * g, 0.17 * s, 0.1 * s * g);
   ellipsoid(Vec3(0, -0.025 * s, 0), identity, 0.165 * s * g, 0.115 * s, 0.11 * s * g);
   capsule(at(Joint::LeftShoulder), at(Joint::RightShoulder), 0.058 * s * g);
-  for (const auto& [shoulder, elbow, hand, arm] :
-       {std::tuple{Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftHand, left_arm},
-        std::tuple{Joint::RightShoulder, Joint::RightElbow, Joint::RightHand, right_arm}}) {
+  for (const auto& [shoulder, elbow, hand, arm, tip] :
+       {std::tuple{Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftHand, left_arm, Extremity::LeftHandTip},
+        std::tuple{Joint::RightShoulder, Joint::RightElbow, Joint::RightHand, right_arm, Extremity::RightHandTip}}) {
     capsule(at(shoulder), at(elbow), 0.047 * s * g);
     const Vec3 wrist = at(elbow) + arm.lower * Vec3(0, -0.146 * d.height, 0);
     capsule(at(elbow), wrist, 0.037 * s * g);
     ellipsoid(at(hand), arm.lower, 0.045 * s, 0.085 * s, 0.024 * s);
+    extremity(tip, at(hand), arm.lower * Vec3(0, -0.085 * s, 0));  // the fingertips, along the forearm
   }
-  for (const auto& [hip, knee, foot, leg] :
-       {std::tuple{Joint::LeftHip, Joint::LeftKnee, Joint::LeftFoot, left_leg},
-        std::tuple{Joint::RightHip, Joint::RightKnee, Joint::RightFoot, right_leg}}) {
+  for (const auto& [hip, knee, foot, leg, toe] :
+       {std::tuple{Joint::LeftHip, Joint::LeftKnee, Joint::LeftFoot, left_leg, Extremity::LeftToe},
+        std::tuple{Joint::RightHip, Joint::RightKnee, Joint::RightFoot, right_leg, Extremity::RightToe}}) {
     capsule(at(hip), at(knee), 0.072 * s * g);
     capsule(at(knee), at(foot), 0.05 * s * g);
-    ellipsoid(at(foot) + leg.lower * Vec3(0, -0.5 * d.ankle_height, 0.045 * d.height), leg.lower, 0.045 * s,
-              0.035 * s, 0.12 * s);
+    const Vec3 foot_centre = at(foot) + leg.lower * Vec3(0, -0.5 * d.ankle_height, 0.045 * d.height);
+    ellipsoid(foot_centre, leg.lower, 0.045 * s, 0.035 * s, 0.12 * s);
+    extremity(toe, foot_centre, leg.lower * Vec3(0, 0, 0.12 * s));  // the front of the foot
   }
 
   // Tolerances: the part's radius plus a margin for the surface's curvature.

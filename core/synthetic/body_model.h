@@ -23,6 +23,17 @@ inline constexpr int kJointCount = 16;
 // snake_case, as in JointTruth: "head", "left_shoulder", ...
 std::string_view jointName(Joint joint);
 
+// Where the body ends: the surface point at the far end of the head, hand and
+// foot pieces (top of the head ellipsoid, tip of the hand ellipsoid along the
+// forearm, front of the foot ellipsoid). A geodesic extremum (a feature
+// point) lies there, not at the joint centre.
+enum class Extremity { HeadTop, LeftHandTip, RightHandTip, LeftToe, RightToe };
+inline constexpr int kExtremityCount = 5;
+// snake_case: "head_top", "left_hand_tip", "right_hand_tip", "left_toe", "right_toe"
+std::string_view extremityName(Extremity extremity);
+// The joint whose body piece the extremity ends: Head, LeftHand, ... LeftFoot, RightFoot.
+Joint extremityJoint(Extremity extremity);
+
 // The degrees of freedom a motion clip animates. Angles in degrees, positions
 // in metres (world floor coordinates). Field names are the clip JSON keys.
 enum class PoseField {
@@ -73,9 +84,15 @@ struct PosedBody {
   // How far a joint may lie behind the surface seen in front of it and still
   // count as visible: the radius of the body part around it.
   std::array<float, kJointCount> joint_depth_tolerance;
+  // Surface points where the head, hands and feet end (world frame), and a
+  // point 2 cm inside the surface behind each, which visibility is tested on
+  // (the tip itself lies on the silhouette's edge when seen side-on).
+  std::array<Eigen::Vector3f, kExtremityCount> extremities;
+  std::array<Eigen::Vector3f, kExtremityCount> extremity_inside;
   std::vector<Capsule> capsules;
   std::vector<Ellipsoid> ellipsoids;
   const Eigen::Vector3f& joint(Joint j) const { return joints[static_cast<int>(j)]; }
+  const Eigen::Vector3f& extremity(Extremity e) const { return extremities[static_cast<int>(e)]; }
 };
 
 // Forward kinematics; the pelvis height follows from the legs so that the

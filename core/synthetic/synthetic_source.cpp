@@ -70,20 +70,36 @@ void SyntheticSource::render(std::int64_t index, Frame& frame) {
   const CameraIntrinsics& camera = renderer_.camera();
   const cv::Mat1f& depth = renderer_.depth();
   const cv::Mat1b& labels = renderer_.labels();
+  // Visible: the surface seen at the point's pixel is this person, and not so
+  // far in front of the point that something else covers it.
+  const auto visible = [&](const Eigen::Vector3f& position, float tolerance) {
+    const Eigen::Vector2f pixel = camera.project(position);
+    const int u = static_cast<int>(std::lround(pixel.x()));
+    const int v = static_cast<int>(std::lround(pixel.y()));
+    const bool inside = position.z() > 0 && u >= 0 && v >= 0 && u < camera.width && v < camera.height;
+    return people_present && inside && labels(v, u) == kFirstPersonLabel && depth(v, u) >= position.z() - tolerance;
+  };
   truth.joints.reserve(kJointCount);
   for (int i = 0; i < kJointCount; ++i) {
     JointTruth joint;
     joint.name = std::string(jointName(static_cast<Joint>(i)));
     joint.position = renderer_.worldToCamera(body.joints[i]);
     joint.pixel = camera.project(joint.position);
-    const int u = static_cast<int>(std::lround(joint.pixel.x()));
-    const int v = static_cast<int>(std::lround(joint.pixel.y()));
-    const bool inside = joint.position.z() > 0 && u >= 0 && v >= 0 && u < camera.width && v < camera.height;
-    // Visible: the surface seen at the joint's pixel is this person, and not
-    // so far in front of the joint that something else covers it.
-    joint.visible = people_present && inside && labels(v, u) == kFirstPersonLabel &&
-                    depth(v, u) >= joint.position.z() - body.joint_depth_tolerance[i];
+    joint.visible = visible(joint.position, body.joint_depth_tolerance[i]);
     truth.joints.push_back(std::move(joint));
+  }
+  // An extremity is tested 2 cm inside its tip (the tip is on the
+  // silhouette's edge when seen side-on), with its joint's tolerance.
+  truth.extremities.reserve(kExtremityCount);
+  for (int i = 0; i < kExtremityCount; ++i) {
+    const auto e = static_cast<Extremity>(i);
+    JointTruth tip;
+    tip.name = std::string(extremityName(e));
+    tip.position = renderer_.worldToCamera(body.extremities[i]);
+    tip.pixel = camera.project(tip.position);
+    tip.visible = visible(renderer_.worldToCamera(body.extremity_inside[i]),
+                          body.joint_depth_tolerance[static_cast<int>(extremityJoint(e))]);
+    truth.extremities.push_back(std::move(tip));
   }
   frame.truth = std::move(truth);
 }

@@ -27,6 +27,24 @@ out=$2
     echo '```'
   done
   echo
+  echo "## Feature points, \`opensf eval --all-clips --features\`"
+  echo
+  echo "Issue 5's target: a feature point within 10 cm of each visible head, hand and"
+  echo "foot in at least 95% of frames, the same track id on each through a clip"
+  echo "except where occluded. Scored against where the body ends (head top, hand"
+  echo "tips, toes: \`Frame.truth.extremities\`, docs/synthetic-scene.md), where a"
+  echo "geodesic extremum lies, not the joint centres. Columns: per extremity the share"
+  echo "of its visible frames with a feature within 10 cm; then pooled over the five:"
+  echo "visible runs (stretches between occlusions), distinct track ids that served"
+  echo "them (the track on the nearest feature within 10 cm; at best one per run) and"
+  echo "id changes within a run."
+  echo
+  echo '```'
+  "$opensf" eval --all-clips --features
+  echo '```'
+  echo
+  echo "Per extremity, with the frames missed: \`opensf eval --input synthetic:CLIP --features\`."
+  echo
   echo "## Head and hands, \`opensf eval --input synthetic:demo\`"
   echo
   echo '```'
