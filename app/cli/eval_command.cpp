@@ -36,6 +36,7 @@ double median(std::vector<double> v) {
 struct Evaluation {
   EvalSummary summary;
   FeatureEvalSummary features;
+  FeatureEvalSummary features_after_entry;  // frames after a clip's entrance (walk in, turn); all when none
   double fitting_ms = 0;  // median over frames with a fitted skeleton
 };
 
@@ -43,7 +44,12 @@ Evaluation evaluate(const std::string& input, const ParamSet& params, long long 
                     std::ostream* errors = nullptr) {
   const auto source = openSource(input, params);
   JointScorer scorer;
-  FeatureScorer feature_scorer;
+  FeatureScorer feature_scorer, after_entry_scorer;
+  // A built-in clip's entrance (walking in sideways, turning) apart: the
+  // clip's own motion is scored on the frames after it too.
+  double entry_end = 0;
+  for (const auto& clip : builtinClips())
+    if (input == "synthetic:" + clip.name || (input == "synthetic" && clip.name == "demo")) entry_end = clip.entry_end;
   bool any_truth = false;
   std::vector<double> fitting_ms;
   trackFrames(*source, params, frames, [&](const FrameResult& r) {
@@ -52,11 +58,12 @@ Evaluation evaluate(const std::string& input, const ParamSet& params, long long 
     any_truth = true;
     scorer.add(r.index, r.skeleton, *r.truth);
     feature_scorer.add(r.index, r.features, r.tracks, *r.truth);
+    if (r.timestamp >= entry_end) after_entry_scorer.add(r.index, r.features, r.tracks, *r.truth);
     if (errors) writeErrors(*errors, r);
   });
   if (!any_truth)
     throw Error("'" + input + "' has no ground truth: eval needs a synthetic clip or a recording made from one");
-  return {scorer.summary(), feature_scorer.summary(), median(std::move(fitting_ms))};
+  return {scorer.summary(), feature_scorer.summary(), after_entry_scorer.summary(), median(std::move(fitting_ms))};
 }
 
 // --- feature points against the extremities (issue 5) ---
@@ -96,13 +103,14 @@ std::string frameRanges(const std::vector<std::int64_t>& frames, std::size_t lim
 }
 
 void printFeatureHeader() {
-  std::printf("%-16s %7s %8s %8s %5s %5s %8s\n", "extremity", "visible", "<10cm", "med cm", "runs", "ids",
-              "changes");
+  std::printf("%-16s %7s %8s %8s %5s %5s %8s %12s\n", "extremity", "visible", "<10cm", "med cm", "runs", "ids",
+              "changes", "after entry");
 }
 
-void printFeatureRow(const ExtremityScore& s) {
-  std::printf("%-16s %7d %7.1f%% %8.1f %5d %5d %8d\n", s.name.c_str(), s.visible, 100 * s.withinRate(),
-              100 * s.medianNearest(), s.runs, s.distinct_ids, s.id_changes);
+// `after`: the same extremity over the frames after the clip's entrance.
+void printFeatureRow(const ExtremityScore& s, const ExtremityScore& after) {
+  std::printf("%-16s %7d %7.1f%% %8.1f %5d %5d %8d %11.1f%%\n", s.name.c_str(), s.visible, 100 * s.withinRate(),
+              100 * s.medianNearest(), s.runs, s.distinct_ids, s.id_changes, 100 * after.withinRate());
 }
 
 // One row per clip: the share within 10 cm per extremity, then the ids
@@ -201,14 +209,17 @@ void addCommandEval(CLI::App& app) {
           throw Error("'" + *input + "' has no extremities in its ground truth (only synthetic clips have them)");
         if (json) {
           nlohmann::json doc = toJson(f);
+          doc["after_entry"] = toJson(ev.features_after_entry);
           doc["input"] = *input;
           std::cout << doc.dump(1) << "\n";
           return;
         }
-        std::printf("feature points, %d frames\n", f.frames);
+        const FeatureEvalSummary& after = ev.features_after_entry;
+        std::printf("feature points, %d frames (%d after the entrance)\n", f.frames, after.frames);
         printFeatureHeader();
-        for (const auto& s : f.extremities) printFeatureRow(s);
-        printFeatureRow(f.overall);
+        for (std::size_t k = 0; k < f.extremities.size(); ++k)
+          printFeatureRow(f.extremities[k], k < after.extremities.size() ? after.extremities[k] : ExtremityScore{});
+        printFeatureRow(f.overall, after.overall);
         for (const auto& s : f.extremities)
           if (!s.missed.empty()) std::printf("missed %s: frames %s\n", s.name.c_str(), frameRanges(s.missed).c_str());
         std::printf("%s: %.1f%% of visible extremity frames with a feature within 10 cm, %d of %zu extremities "
@@ -236,6 +247,7 @@ void addCommandEval(CLI::App& app) {
     nlohmann::json doc = {{"skeleton", params.fitting.skeleton}, {"clips", nlohmann::json::array()}};
     JointScore pooled{.name = "all clips"};
     ExtremityScore pooled_features{.name = "all clips"};
+    std::vector<std::pair<std::string, FeatureEvalSummary>> after_entry;  // printed as a second table
     int clips_below = 0;
     std::vector<double> clip_fitting_ms;
     if (!json && !*features) printHeader("clip");
@@ -252,8 +264,10 @@ void addCommandEval(CLI::App& app) {
         pooled_features.runs += f.overall.runs;
         pooled_features.distinct_ids += f.overall.distinct_ids;
         pooled_features.id_changes += f.overall.id_changes;
+        after_entry.emplace_back(clip.name, ev.features_after_entry);
         if (json) {
           nlohmann::json c = toJson(f);
+          c["after_entry"] = toJson(ev.features_after_entry);
           c["input"] = name;
           doc["clips"].push_back(c);
         } else {
@@ -292,6 +306,22 @@ void addCommandEval(CLI::App& app) {
                   "with an extremity below 95%%; %d track ids over %d visible runs, %d id changes\n",
                   100 * pooled_features.withinRate(), clips_below, syntheticClips().size(),
                   pooled_features.distinct_ids, pooled_features.runs, pooled_features.id_changes);
+      // The same after each clip's entrance (walking in sideways, turning).
+      std::printf("\nafter the entrance (walking in sideways and turning to the camera):\n");
+      ExtremityScore pooled_after;
+      for (const auto& [clip_name, f] : after_entry) {
+        if (&f == &after_entry.front().second) printClipFeatureHeader(f);
+        printClipFeatureRow(clip_name, f);
+        pooled_after.visible += f.overall.visible;
+        pooled_after.within += f.overall.within;
+        pooled_after.runs += f.overall.runs;
+        pooled_after.distinct_ids += f.overall.distinct_ids;
+        pooled_after.id_changes += f.overall.id_changes;
+      }
+      std::printf("all clips after the entrance: %.1f%% within 10 cm; %d track ids over %d visible runs, %d id "
+                  "changes\n",
+                  100 * pooled_after.withinRate(), pooled_after.distinct_ids, pooled_after.runs,
+                  pooled_after.id_changes);
       return;
     }
     if (json) {

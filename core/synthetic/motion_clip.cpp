@@ -119,7 +119,7 @@ MotionClip parseClipJson(const json& root, const std::string& origin, const std:
   }
   if (root.contains("fps")) clip.fps = number(root["fps"], origin, "fps", 1, 120);
   double time = 0;
-  if (root.contains("entry")) time = addEntry(root["entry"], origin, clip);
+  if (root.contains("entry")) time = clip.entry_end = addEntry(root["entry"], origin, clip);
   if (!root.contains("keys")) fail(origin, "keys", "missing (an array of {\"dt\": seconds, \"pose\": {...}})");
   const json& keys = root["keys"];
   if (!keys.is_array() || (keys.empty() && clip.keys.empty()))

@@ -31,6 +31,7 @@ class MotionClip {
   std::string origin;  // "built-in" or the file it came from
   double fps = 30.0;
   double duration = 0;  // seconds; frame count = round(duration * fps) + 1
+  double entry_end = 0;  // seconds: the standard entrance (walk in sideways, turn) is over; 0 = none
   std::vector<MotionKey> keys;
 
   std::int64_t frameCount() const;
