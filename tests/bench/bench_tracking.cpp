@@ -132,7 +132,32 @@ void BM_Tracking(benchmark::State& state) {
 }
 BENCHMARK(BM_Tracking)->Unit(benchmark::kMillisecond);
 
-void BM_PipelineSegmentationToTracking(benchmark::State& state) {
+// Issue 5's target: segmentation, geodesic map, features and tracking (no
+// fitting), one frame after the other as Pipeline::process runs them.
+void BM_SegmentationToTracking(benchmark::State& state) {
+  const ParamSet params = defaults();
+  Segmenter seg({params.background, params.segmentation});
+  GeodesicMapper mapper({params.geodesic});
+  FeatureDetector detector(params.features);
+  FeatureTracker tracker(params.tracking);
+  UserSegment segment;
+  GeodesicMap map;
+  FeatureSet features;
+  std::vector<Track> tracks;
+  seg.process(cv::Mat1w(480, 640, std::uint16_t{0}), kCamera, segment);  // the empty background
+  runStage(state, [&](std::size_t k) {
+    const cv::Mat1w& depth = realFrames()[k];
+    seg.process(depth, kCamera, segment);
+    mapper.process(depth, segment.user_mask, segment.centroid, kCamera, map);
+    detector.process(map, features);
+    tracker.process(features, kCamera, tracks);
+  });
+}
+BENCHMARK(BM_SegmentationToTracking)->Unit(benchmark::kMillisecond);
+
+// The whole Pipeline::process on the real frames: the four stages above,
+// the FrameResult's bookkeeping and the skeleton fitting.
+void BM_PipelineRealFrames(benchmark::State& state) {
   Pipeline pipeline(defaults(), kCamera);
   Frame frame;
   frame.depth = cv::Mat1w(480, 640, std::uint16_t{0});
@@ -143,7 +168,7 @@ void BM_PipelineSegmentationToTracking(benchmark::State& state) {
     pipeline.process(frame, r);
   });
 }
-BENCHMARK(BM_PipelineSegmentationToTracking)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PipelineRealFrames)->Unit(benchmark::kMillisecond);
 
 // The same pipeline on synthetic frames (needs nothing from ../shared): 100
 // frames of the demo with the person in view, rendered once, after the
