@@ -110,9 +110,14 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
         if (here > tip.distance) tip = {here, {ix, iy}};
         for (const int off : neighbours) {
           const int j = i + off;
-          if (bands[j] < 0 || std::abs(depth[j] - depth[i]) > max_dz) continue;
-          if (bands[j] > band) higher_neighbour = true;
-          if (bands[j] == band && labels[j] < 0) {
+          const int bj = bands[j];
+          // Lower bands and off-body cells (-1) neither join nor outrank;
+          // the depth step is tested only where it decides something.
+          if (bj < band || (bj == band && labels[j] >= 0)) continue;
+          if (std::abs(depth[j] - depth[i]) > max_dz) continue;
+          if (bj > band) {
+            higher_neighbour = true;
+          } else {
             labels[j] = label;
             stack_.push_back(j);
           }
