@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -65,30 +64,19 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   bands_.create(rh + 2, ps);
   fillMat(bands_, -1);
   labels_.assign(static_cast<std::size_t>(ps) * static_cast<std::size_t>(rh + 2), -1);
-  depth_.assign(labels_.size(), 0.0f);
   for (int y = 0; y < rh; ++y) {
     const auto* r = resized_.ptr<float>(y);
     const auto* s = smoothed_.ptr<float>(y);
     auto* b = bands_.ptr<int>(y + 1) + 1;
-    float* z = depth_.data() + (y + 1) * ps + 1;
-    const int sy = std::min(map.height - 1, y * map.height / rh);
-    for (int x = 0; x < rw; ++x) {
-      b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
-      z[x] = map.pointAt(source_x_[static_cast<std::size_t>(x)], sy).z();
-    }
+    for (int x = 0; x < rw; ++x) b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
   }
 
   // Iso-patches: 8-connected regions of one band, flooded with an explicit
   // stack, neighbours in the same order as a dy-then-dx scan (ties for a
-  // patch's farthest pixel go to the first one met). Two cells are neighbours
-  // only where the geodesic graph joins them (no depth step above
-  // max_z_dist): a hand in front of the thigh is its own patch, a tip, not a
-  // part of the leg's band behind it.
+  // patch's farthest pixel go to the first one met).
   tips_.clear();
   int* labels = labels_.data();
   const int* bands = bands_.ptr<int>(0);
-  const float* depth = depth_.data();
-  const float max_dz = map.max_z_dist > 0 ? map.max_z_dist : std::numeric_limits<float>::infinity();
   const float* smooth = smoothed_.ptr<float>(0);
   const int neighbours[8] = {-ps - 1, -ps, -ps + 1, -1, 1, ps - 1, ps, ps + 1};
   for (int y = 0; y < rh; ++y) {
@@ -110,14 +98,8 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
         if (here > tip.distance) tip = {here, {ix, iy}};
         for (const int off : neighbours) {
           const int j = i + off;
-          const int bj = bands[j];
-          // Lower bands and off-body cells (-1) neither join nor outrank;
-          // the depth step is tested only where it decides something.
-          if (bj < band || (bj == band && labels[j] >= 0)) continue;
-          if (std::abs(depth[j] - depth[i]) > max_dz) continue;
-          if (bj > band) {
-            higher_neighbour = true;
-          } else {
+          if (bands[j] > band) higher_neighbour = true;
+          if (bands[j] == band && labels[j] < 0) {
             labels[j] = label;
             stack_.push_back(j);
           }

@@ -1,9 +1,8 @@
 #pragma once
 // Feature points: the geodesic extrema of the body. The geodesic map is
 // resized to features.iso_patch_resizing and cut into iso-patches (connected
-// regions of one features.iso_patch_width band, connected where the geodesic
-// graph is: not across a depth step above geodesic.max_z_dist); a patch
-// touching a higher band is not a tip and is dropped; each remaining patch gives its farthest
+// regions of one features.iso_patch_width band); a patch touching a higher
+// band is not a tip and is dropped; each remaining patch gives its farthest
 // pixel, which then climbs the working-resolution map to a local maximum.
 // Duplicates are merged and a feature close (3D and geodesically) to a
 // farther one is suppressed. The torso is the 3D point at the centroid.
@@ -54,7 +53,6 @@ class FeatureDetector {
   cv::Mat1f resized_;
   cv::Mat1f smoothed_;
   cv::Mat1i bands_;              // padded by one cell (-1)
-  std::vector<float> depth_;     // z per padded cell, metres: patches do not cross a depth step
   std::vector<int> labels_;      // patch per padded cell
   std::vector<int> source_x_;    // the resize's source column per column
   std::vector<int> stack_;

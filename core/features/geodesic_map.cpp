@@ -41,7 +41,6 @@ void GeodesicMap::pathToSource(int x, int y, std::vector<cv::Point>& path) const
 void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Point2f centroid,
                              const CameraIntrinsics& camera, GeodesicMap& out) {
   out.source = {-1, -1};
-  out.max_z_dist = static_cast<float>(params_.geodesic.max_z_dist);
   out.max_distance = 0;
   out.body_pixels = out.reached_pixels = out.island_pixels = 0;
   if (depth.empty() || user_mask.size() != depth.size()) {

@@ -31,7 +31,6 @@ struct GeodesicMap {
   cv::Mat1b islands;               // width x height: 255 = body pixel the source cannot reach over
                                    // gated edges (bridged islands get distances but stay marked)
   cv::Point source{-1, -1};        // working pixel Dijkstra started from; (-1, -1) = no body
-  float max_z_dist = 0;             // the depth step that cut an edge (geodesic.max_z_dist)
   float max_distance = 0;
   int body_pixels = 0;
   int reached_pixels = 0;
