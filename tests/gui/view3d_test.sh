@@ -32,6 +32,35 @@ n=$(changed "$TMP/user.png" "$TMP/limits.png") || fail "diff"
 n=$(changed "$TMP/depth.png" "$TMP/again.png") || fail "diff"
 [ "${n:-1}" -eq 0 ] || fail "both options off again: $n pixels differ from the first picture"
 
+# A source opened from the window is shown as when given on the command line:
+# the depth range fitted and the 3D view aimed at its first frame (they kept
+# the synthetic scene's range and aim, a dark red silhouette).
+DEPTH="380 70 290 215"
+cat >"$TMP/reopen.script" <<SCRIPT
+open synthetic:wave_right
+step 5
+open $REAL
+step 2
+wait 3
+screenshot $TMP/reopened.png
+quit
+SCRIPT
+cat >"$TMP/direct.script" <<SCRIPT
+step 2
+wait 3
+screenshot $TMP/direct.png
+quit
+SCRIPT
+if [ -d "${REAL:-}" ]; then
+  "$WORKBENCH" --script "$TMP/reopen.script" --size 1280x800 >"$TMP/out" 2>"$TMP/err" || fail "reopen: exit status $? ($(cat "$TMP/err"))"
+  "$WORKBENCH" "$REAL" --paused --script "$TMP/direct.script" --size 1280x800 >"$TMP/out" 2>"$TMP/err" \
+    || fail "direct: exit status $? ($(cat "$TMP/err"))"
+  n=$("$PNG_STATS" diff "$TMP/reopened.png" "$TMP/direct.png" $DEPTH) || fail "diff"
+  [ "${n:-1}" -eq 0 ] || fail "the depth view after opening a source differs from the source opened directly ($n pixels)"
+  n=$("$PNG_STATS" diff "$TMP/reopened.png" "$TMP/direct.png" $VIEW) || fail "diff"
+  [ "${n:-1}" -eq 0 ] || fail "the 3D view after opening a source is not aimed as for the source opened directly ($n pixels)"
+fi
+
 printf 'view3d colour rainbow\n' >"$TMP/bad.script"
 if "$WORKBENCH" --script "$TMP/bad.script" >"$TMP/out" 2>"$TMP/err"; then fail "a bad view3d option was accepted"; fi
 grep -q "bad.script:1: 'view3d' takes colour depth|user or limits on|off" "$TMP/err" || fail "bad option message: $(cat "$TMP/err")"

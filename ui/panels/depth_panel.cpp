@@ -32,7 +32,15 @@ void DepthPanel::drawContents(UiContext& ctx) {
     ImGui::TextDisabled("No frame yet: open a source (Source window).");
     return;
   }
-  if (!shown_) fitRange(ctx.result->depth);  // the first frame picks a range that shows it
+  // The first frame of each source picks a range that shows it.
+  if (ctx.status.source_name != source_name_) {
+    source_name_ = ctx.status.source_name;
+    fit_next_frame_ = true;
+  }
+  if (!shown_ || (fit_next_frame_ && ctx.result != shown_)) {
+    fitRange(ctx.result->depth);
+    fit_next_frame_ = false;
+  }
   if (ctx.result != shown_ || dirty_) renderColormap(ctx.result);
 
   // Fit the image into the window, keeping its aspect ratio.

@@ -3,6 +3,7 @@
 // R16 depth texture) into an offscreen texture ImGui shows. Hovering names
 // the pixel, its depth and its 3D point.
 #include <memory>
+#include <string>
 
 #include "ui/gl/gl_objects.h"
 #include "ui/gl/shader_program.h"
@@ -31,6 +32,8 @@ class DepthPanel final : public Panel {
   Framebuffer colored_;
   GLuint empty_vao_ = 0;
   std::shared_ptr<const FrameResult> shown_;  // what colored_ holds
+  std::string source_name_;                   // the source the range was last fitted for
+  bool fit_next_frame_ = false;
   float near_m_ = 0.5f;
   float far_m_ = 4.0f;
   bool dirty_ = true;

@@ -133,6 +133,15 @@ void View3DPanel::drawContents(UiContext& ctx) {
   // layout; step 4 there).
   const int step = ctx.result ? std::clamp(static_cast<int>(std::ceil(ctx.result->depth.cols / (0.6 * width))), 1, 8)
                               : pixel_step_;
+  // A new source: aim at its first frame, as at the start.
+  if (ctx.status.source_name != source_name_) {
+    source_name_ = ctx.status.source_name;
+    aim_at_next_frame_ = true;
+  }
+  if (aim_at_next_frame_ && ctx.result && ctx.result != shown_) {
+    reset_requested_ = true;
+    aim_at_next_frame_ = false;
+  }
   if (ctx.result && (ctx.result != shown_ || step != pixel_step_ || recolor)) {
     pixel_step_ = step;
     updateCloud(ctx.result);

@@ -9,6 +9,7 @@
 // request, each joint's allowed range per rotation (arcs from the model's
 // limits, swept by the bone it moves).
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -65,6 +66,8 @@ class View3DPanel final : public Panel {
   VertexBuffer limits_;    // the joint-angle ranges, when asked for
   std::unique_ptr<SkeletonKinematics> kinematics_;  // of the model the limits were drawn for
   std::shared_ptr<const FrameResult> shown_;
+  std::string source_name_;        // the source the view was last aimed for
+  bool aim_at_next_frame_ = false;
   glm::vec3 cloud_centre_{0.0f, 0.0f, 2.5f};
   float cloud_radius_ = 1.0f;
   float near_m_ = 0.5f;  // colour range: the cloud's own depth range, like the depth view's "Fit range"
