@@ -497,20 +497,25 @@ TEST(SkeletonFitting, WalkingSideOnTheNearHandIsTheRightOne) {
   }
 }
 
-// After the arms uncross (synthetic:cross_arms from frame 215 on, arms hanging):
-// both hands on their own side again. Before the hand-over the right hand
-// was 54 cm off and the left 64 cm.
-TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
-  auto source = openSource("synthetic:cross_arms", ParamSet{});
-  Pipeline pipeline(ParamSet{}, source->info().intrinsics);
+// Tracks a whole built-in clip and scores the frames from `first_scored` on.
+EvalSummary scoreClip(const std::string& clip, const ParamSet& params = {}, std::int64_t first_scored = 0) {
+  auto source = openSource("synthetic:" + clip, params);
+  Pipeline pipeline(params, source->info().intrinsics);
   JointScorer scorer;
   Frame frame;
   FrameResult r;
   while (source->read(frame)) {
     pipeline.process(frame, r);
-    if (r.index >= 215) scorer.add(r.index, r.skeleton, *r.truth);
+    if (r.index >= first_scored) scorer.add(r.index, r.skeleton, *r.truth);
   }
-  const EvalSummary e = scorer.summary();
+  return scorer.summary();
+}
+
+// After the arms uncross (synthetic:cross_arms from frame 215 on, arms hanging):
+// both hands on their own side again. Before the hand-over the right hand
+// was 54 cm off and the left 64 cm.
+TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
+  const EvalSummary e = scoreClip("cross_arms", {}, 215);
   for (const auto& j : e.joints) {
     if (j.name != "left_hand" && j.name != "right_hand") continue;
     SCOPED_TRACE(j.name);
@@ -528,34 +533,16 @@ TEST(SkeletonFitting, AWiderTrackingSearchRadiusKeepsTheFit) {
     SCOPED_TRACE(radius);
     ParamSet params;
     params.tracking.search_radius = radius;
-    auto source = openSource("synthetic:still", params);
-    Pipeline pipeline(params, source->info().intrinsics);
-    JointScorer scorer;
-    Frame frame;
-    FrameResult r;
-    while (source->read(frame)) {
-      pipeline.process(frame, r);
-      scorer.add(r.index, r.skeleton, *r.truth);
-    }
-    EXPECT_LT(100 * scorer.summary().overall.meanError(), 6.5);
+    EXPECT_LT(100 * scoreClip("still", params).overall.meanError(), 6.5);
   }
 }
 
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
 // issue's targets, which are not met yet.
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
-  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 6.5}, {"t_pose", 6.0}, {"wave_right", 7.0}}) {
+  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 5.5}, {"t_pose", 5.2}, {"wave_right", 6.0}}) {
     SCOPED_TRACE(clip);
-    auto source = openSource(std::string("synthetic:") + clip, ParamSet{});
-    Pipeline pipeline(ParamSet{}, source->info().intrinsics);
-    JointScorer scorer;
-    Frame frame;
-    FrameResult r;
-    while (source->read(frame)) {
-      pipeline.process(frame, r);
-      scorer.add(r.index, r.skeleton, *r.truth);
-    }
-    const EvalSummary e = scorer.summary();
+    const EvalSummary e = scoreClip(clip);
     EXPECT_LT(100 * e.overall.meanError(), max_mean_cm);
     EXPECT_GT(e.overall.detectionRate(), 0.95);
     EXPECT_GE(e.first_full_skeleton, 0);
