@@ -103,7 +103,8 @@ class Verdicts {
 void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                                const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
                                TrackLabels& labels, std::vector<TrackVerdict>* verdicts) const {
-  // A label stays until its track is lost (the tracker drops it).
+  // A label stays until its track is lost (the tracker drops it); hand
+  // labels may also give way below.
   std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
   Verdicts why(verdicts, tracks);
   for (const auto& [id, role] : labels) why.set(*findTrack(tracks, id), role, VerdictReason::Kept);

@@ -6,7 +6,9 @@
 // by the side of the plane through the torso, the head and the direction the
 // torso faces (facing the camera, the person's left hand is on the image's
 // right in an unmirrored camera; side-on, the near hand is the side turned
-// toward the camera).
+// toward the camera). Beyond the manual, a hand label gives way when its
+// track is clearly wrong for it (across the body with a free hand waiting on
+// its side, much nearer the centre than a free track, or down at the feet).
 //
 // The manual's hand and manipulator rules also wait for motion (a summed
 // mean speed). By default (fitting.classify_by_motion off) geometry stands in
