@@ -4,6 +4,7 @@
 #include "core/eval/feature_scoring.h"
 #include "core/eval/joint_scoring.h"
 #include "core/sources/source_factory.h"
+#include "core/util/median.h"
 
 namespace opensf {
 namespace {
@@ -28,6 +29,15 @@ EvalSummary scoreClip(const Eigen::Vector3f& shift) {
   Frame frame;
   while (source->read(frame)) scorer.add(frame.index, fromTruth(*frame.truth, shift), *frame.truth);
   return scorer.summary();
+}
+
+// The one median every report uses: the middle value, the mean of the two
+// middle values for an even count, 0 for none.
+TEST(Median, MiddleValueOrMeanOfTheTwoMiddleOnes) {
+  EXPECT_EQ(median(std::vector<double>{}), 0.0);
+  EXPECT_EQ(median(std::vector<double>{3, 1, 2}), 2.0);
+  EXPECT_EQ(median(std::vector<float>{4, 1, 3, 2}), 2.5);
+  EXPECT_EQ(median(std::vector<int>{7}), 7.0);
 }
 
 TEST(JointScoring, PerfectTrackerScoresZero) {

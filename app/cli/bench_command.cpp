@@ -20,6 +20,7 @@
 #include "core/pipeline/pipeline.h"
 #include "core/sources/source_factory.h"
 #include "core/util/error.h"
+#include "core/util/median.h"
 
 namespace opensf::cli {
 namespace {
@@ -35,7 +36,7 @@ Summary summarise(std::vector<double> samples) {
   if (samples.empty()) return s;
   std::sort(samples.begin(), samples.end());
   const std::size_t n = samples.size();
-  s.median = n % 2 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
+  s.median = median(samples);
   // Nearest rank: the smallest sample with at least 95% of the samples at or below it.
   const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n)));
   s.p95 = samples[std::clamp<std::size_t>(rank, 1, n) - 1];

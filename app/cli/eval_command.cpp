@@ -11,6 +11,7 @@
 #include "core/sources/source_factory.h"
 #include "core/synthetic/motion_clip.h"
 #include "core/util/error.h"
+#include "core/util/median.h"
 
 namespace opensf::cli {
 namespace {
@@ -25,12 +26,6 @@ void writeErrors(std::ostream& out, const FrameResult& r) {
           << j.position.y() - gt.position.y() << ',' << j.position.z() - gt.position.z() << '\n';
     }
   }
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 struct Evaluation {

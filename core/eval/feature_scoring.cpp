@@ -3,15 +3,11 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/util/median.h"
+
 namespace opensf {
 
-double ExtremityScore::medianNearest() const {
-  if (nearest.empty()) return 0;
-  std::vector<float> sorted = nearest;
-  const auto mid = sorted.begin() + sorted.size() / 2;
-  std::nth_element(sorted.begin(), mid, sorted.end());
-  return *mid;
-}
+double ExtremityScore::medianNearest() const { return median(nearest); }
 
 FeatureScorer::Extremity& FeatureScorer::extremity(const std::string& name) {
   for (auto& e : extremities_)

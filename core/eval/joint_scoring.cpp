@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "core/util/median.h"
+
 namespace opensf {
 namespace {
 
@@ -29,14 +31,7 @@ double JointScore::meanError() const {
   return errors.empty() ? 0 : std::accumulate(errors.begin(), errors.end(), 0.0) / errors.size();
 }
 
-double JointScore::medianError() const {
-  if (errors.empty()) return 0;
-  std::vector<float> sorted = errors;
-  const auto mid = sorted.begin() + sorted.size() / 2;
-  std::nth_element(sorted.begin(), mid, sorted.end());
-  if (sorted.size() % 2) return *mid;
-  return 0.5 * (*mid + *std::max_element(sorted.begin(), mid));
-}
+double JointScore::medianError() const { return median(errors); }
 
 JointScore& JointScorer::score(std::string_view name) {
   for (auto& s : scores_)
