@@ -22,6 +22,9 @@
 namespace opensf {
 namespace {
 
+// StageAllocations::process's stages, in its order.
+constexpr std::array<const char*, 4> kStages = {"segmentation", "geodesic map", "features", "tracking"};
+
 // Plays `frames` `rounds` times; the first `warmup` rounds are not counted.
 // Returns the allocations per stage over the counted rounds.
 std::array<std::uint64_t, 4> countSteadyState(cli::StageAllocations& stages, const std::vector<cv::Mat1w>& frames,
@@ -32,12 +35,17 @@ std::array<std::uint64_t, 4> countSteadyState(cli::StageAllocations& stages, con
       const auto counts = stages.process(frames[i]);
       if (round < warmup) continue;
       for (std::size_t k = 0; k < 4; ++k) {
-        if (counts[k] > 0 && total[k] == 0) ADD_FAILURE() << "stage " << k << " allocated on frame " << i << " of round " << round;
+        if (counts[k] > 0 && total[k] == 0)
+          ADD_FAILURE() << kStages[k] << " allocated on frame " << i << " of round " << round;
         total[k] += counts[k];
       }
       if (frames_with_user) *frames_with_user += stages.segment().user_pixels > 0;
     }
   return total;
+}
+
+void expectNoAllocations(const std::array<std::uint64_t, 4>& counts) {
+  for (std::size_t k = 0; k < counts.size(); ++k) EXPECT_EQ(counts[k], 0u) << kStages[k];
 }
 
 #define OPENSF_REQUIRE_COUNTING()                                                                        \
@@ -70,10 +78,7 @@ TEST(SteadyState, RealFramesAllocateNothing) {
     int with_user = 0;
     const auto counts = countSteadyState(stages, frames, 20, 30, &with_user);
     EXPECT_GT(with_user, 0);
-    EXPECT_EQ(counts[0], 0u) << "segmentation";
-    EXPECT_EQ(counts[1], 0u) << "geodesic map";
-    EXPECT_EQ(counts[2], 0u) << "features";
-    EXPECT_EQ(counts[3], 0u) << "tracking";
+    expectNoAllocations(counts);
   }
 }
 
@@ -90,10 +95,7 @@ TEST(SteadyState, SyntheticClipAllocatesNothing) {
   int with_user = 0;
   const auto counts = countSteadyState(stages, frames, 1, 2, &with_user);
   EXPECT_GT(with_user, 100);
-  EXPECT_EQ(counts[0], 0u) << "segmentation";
-  EXPECT_EQ(counts[1], 0u) << "geodesic map";
-  EXPECT_EQ(counts[2], 0u) << "features";
-  EXPECT_EQ(counts[3], 0u) << "tracking";
+  expectNoAllocations(counts);
 }
 
 }  // namespace
