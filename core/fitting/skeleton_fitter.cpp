@@ -45,6 +45,8 @@ bool surfaceUnder(const FitInput& in, const Eigen::Vector3d& joint, double half_
   constexpr int kSide = 9;  // samples per side of the window, at most
   const int half = std::max(2, static_cast<int>(half_m * in.camera.fx / joint.z()));
   const int step = std::max(1, (2 * half + kSide - 1) / kSide);
+  // The step can leave more than kSide samples a side (half = 9, 13, ...):
+  // the window is then cut at kSide * kSide samples, its last rows short.
   std::array<std::uint16_t, kSide * kSide> window;
   int n = 0;
   for (int y = v - half; y <= v + half && n < kSide * kSide; y += step) {
