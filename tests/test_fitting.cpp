@@ -540,7 +540,7 @@ TEST(SkeletonFitting, AWiderTrackingSearchRadiusKeepsTheFit) {
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
 // issue's targets, which are not met yet.
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
-  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 5.5}, {"t_pose", 5.2}, {"wave_right", 6.0}}) {
+  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 5.2}, {"t_pose", 4.9}, {"wave_right", 5.8}, {"turn", 9.0}}) {
     SCOPED_TRACE(clip);
     const EvalSummary e = scoreClip(clip);
     EXPECT_LT(100 * e.overall.meanError(), max_mean_cm);

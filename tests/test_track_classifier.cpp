@@ -277,6 +277,22 @@ TEST(HandLabels, AHandLabelGivesWayToAFreeTrackMuchFartherAlongTheBody) {
   EXPECT_EQ(hands({head, shoulder, track(2, {0.28f, 0.25f, 0}, 30, 0.8f)}, before), before);
 }
 
+// A label given walking in side-on stays on a lost track near the body while
+// the hand swings free (synthetic:still, frames 88-97: the left hand 15-44 cm
+// off). A lost hand's label gives way to a free hand clearly on its side and
+// much farther along the body; to one that is only on its side (the hands
+// after a turn) or only farther, it does not.
+TEST(HandLabels, ALostHandsLabelGivesWayOnlyToAHandClearlyOnItsSideAndFarther) {
+  Track lost = track(1, {0.1f, -0.2f, 0}, 30, 0.78f);
+  lost.state = TrackState::Extrapolated;
+  lost.lost_frames = 3;
+  const Track head = track(9, {0, -0.7f, 0});
+  const TrackLabels before = {{9, Role::Head}, {1, Role::LeftHand}};
+  EXPECT_EQ(roleOf(hands({head, lost, track(2, {0.32f, 0.18f, 0}, 30, 1.28f)}, before), 2), Role::LeftHand);
+  EXPECT_EQ(hands({head, lost, track(2, {0.32f, 0.18f, 0}, 30, 0.9f)}, before), before);
+  EXPECT_EQ(hands({head, lost, track(2, {0.06f, 0.18f, 0}, 30, 1.28f)}, before), before);
+}
+
 // With a wider tracking.search_radius the tracker can move a hand's id to a
 // foot: a hand label on a track far below the hands' height limit is dropped.
 TEST(HandLabels, AHandLabelOnAFootIsDropped) {

@@ -202,23 +202,32 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // A hand label can sit on the wrong track: given while the hands were
   // crossed (or side-on) it is on the other hand once they part; given to a
   // shoulder's bump while the hand lay against the body, it stays there once
-  // the hand hangs free. A label gives way to a free, qualifying track on its
-  // side when its own track is clearly across the body, or much nearer the
-  // centre along the body. Crossed hands keep theirs: no free hand waits.
+  // the hand hangs free; given while walking in side-on, it stays on a lost
+  // track while the hand swings free. A label gives way to a free, qualifying
+  // track on its side when its own track is clearly across the body, or much
+  // nearer the centre along the body. Crossed hands keep theirs: no free hand
+  // waits.
   const double across = kClearlyAcross * size;
   const double farther = kClearlyFarther * size;
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     const Track* held = trackOf(labels, tracks, role);
-    if (!held || held->state != TrackState::Measured) continue;
+    if (!held) continue;
+    const bool held_lost = held->state != TrackState::Measured;
     // Far below where a hand can be: the tracker moved the id to a foot.
-    if (held->relative.y() > c.hand_torso_height_tolerance + kClearlyBelow * size) {
+    if (!held_lost && held->relative.y() > c.hand_torso_height_tolerance + kClearlyBelow * size) {
       std::erase_if(labels, [&](const auto& l) { return l.second == role; });
       continue;
     }
     const bool held_across = sideOf(role, *held) < -across;
     const bool better_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
       if (!handCandidate(role, t, silent)) return false;
-      return (held_across && sideOf(role, t) > across) || t.geodesic > held->geodesic + farther;
+      const bool clearly_on_side = sideOf(role, t) > across;
+      const bool clearly_farther = t.geodesic > held->geodesic + farther;
+      // A lost hand's track holds where it was last seen, so its side says
+      // little: it gives way only to a free hand that is also clearly on its
+      // side (the side alone swaps the hands after a turn).
+      if (held_lost) return clearly_on_side && clearly_farther;
+      return (held_across && clearly_on_side) || clearly_farther;
     });
     if (better_waits) std::erase_if(labels, [&](const auto& l) { return l.second == role; });
   }
