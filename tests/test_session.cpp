@@ -6,12 +6,15 @@
 #include "core/session/script.h"
 #include "core/session/tracking_session.h"
 #include "core/util/error.h"
+#include "tests/session_test_support.h"
 #include "tests/test_support.h"
 
 namespace opensf {
 namespace {
 
 using namespace std::chrono_literals;
+using test::pausedParams;
+using test::run;
 
 // A small recording whose frame i has a box at depth 1000 + 10*i mm.
 std::filesystem::path writeRecording(const test::TempDir& dir, int frames) {
@@ -30,17 +33,6 @@ std::filesystem::path writeRecording(const test::TempDir& dir, int frames) {
   return folder;
 }
 
-// Posts and waits until the session has handled the command.
-SessionStatus run(TrackingSession& session, SessionCommand command) {
-  EXPECT_TRUE(session.waitFor(session.post(std::move(command)), 10s));
-  return session.status();
-}
-
-ParamSet pausedParams() {
-  ParamSet params;
-  params.playback.pause = true;
-  return params;
-}
 
 TEST(TrackingSession, ABadSourceNameIsAnErrorAndTheSessionStaysUsable) {
   test::TempDir dir("session");

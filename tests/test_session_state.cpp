@@ -14,12 +14,14 @@
 #include "core/sources/recording_source.h"
 #include "core/sources/source_factory.h"
 #include "core/synthetic/synthetic_source.h"
+#include "tests/session_test_support.h"
 #include "tests/test_support.h"
 
 namespace opensf {
 namespace {
 
-using namespace std::chrono_literals;
+using test::pausedParams;
+using test::run;
 
 // The empty room (frame 0, the background) and then `frames` frames of a
 // clip with the person in view, as a 320x240 recording (fast under ASan).
@@ -44,16 +46,6 @@ std::filesystem::path writeSyntheticRecording(const test::TempDir& dir, int fram
   return folder;
 }
 
-SessionStatus run(TrackingSession& session, SessionCommand command) {
-  EXPECT_TRUE(session.waitFor(session.post(std::move(command)), 30s));
-  return session.status();
-}
-
-ParamSet pausedParams() {
-  ParamSet params;
-  params.playback.pause = true;
-  return params;
-}
 
 bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
   if (a.empty() || b.empty()) return a.empty() && b.empty();
