@@ -1,6 +1,7 @@
 #include "core/features/geodesic_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -66,9 +67,8 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   fillMat(out.predecessor_padded, -1);
   fillMat(out.points_padded, cv::Vec3f(0, 0, 0));
 
-  offsets_.clear();
-  offsets_.insert(offsets_.end(), {-1, 1, -stride, stride});
-  if (neighbourCount() == 8) offsets_.insert(offsets_.end(), {-stride - 1, -stride + 1, stride - 1, stride + 1});
+  // The 4-neighbourhood first: with 4 neighbours only those are read.
+  offsets_ = {-1, 1, -stride, stride, -stride - 1, -stride + 1, stride - 1, stride + 1};
 
   // Back-project the body once; the edges read these points.
   auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
@@ -103,17 +103,25 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
     seeds_.push_back(source);
     run(out);
   }
-  // Body pixels the source cannot reach over gated edges are islands.
+  // Body pixels the source cannot reach over gated edges are islands; the
+  // reached ones are counted on the way (bridging below counts again).
   for (int y = 0; y < h; ++y) {
     auto* island = out.islands.ptr<std::uint8_t>(y);
-    const float* row = dist + (y + 1) * stride + 1;
+    float* row = dist + (y + 1) * stride + 1;
     for (int x = 0; x < w; ++x) {
       const bool unreached = std::isinf(row[x]);
       island[x] = unreached ? 255 : 0;
       out.island_pixels += unreached;
+      if (row[x] >= 0 && !unreached) {
+        ++out.reached_pixels;
+        out.max_distance = std::max(out.max_distance, row[x]);
+      }
     }
   }
-  if (out.island_pixels > 0 && params_.geodesic.bridge_islands) bridgeIslands(out);
+  if (out.island_pixels == 0) return;
+  if (params_.geodesic.bridge_islands) bridgeIslands(out);
+  out.reached_pixels = 0;
+  out.max_distance = 0;
 
   // Still unreached: no distance ("none", -1).
   for (int y = 0; y < h; ++y) {
@@ -202,12 +210,13 @@ void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
 }
 
 // Relaxes the edges of node i (distance di); `push` enqueues an improved node.
-template <class Push>
+// N (4 or 8) is a constant so the neighbour loop unrolls with the offsets in registers.
+template <int N, class Push>
 static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int* pred,
-                         const std::vector<int>& offsets, float max_dz, Push&& push) {
+                         const std::array<int, 8>& offsets, float max_dz, Push&& push) {
   const cv::Vec3f& p = pts[i];
-  for (const int off : offsets) {
-    const int j = i + off;
+  for (int k = 0; k < N; ++k) {
+    const int j = i + offsets[static_cast<std::size_t>(k)];
     const float dj = dist[j];
     if (dj < 0) continue;  // off the body (the padding is off the body too)
     if (dj <= di) continue;  // di + a length >= di >= dj: no improvement, skip the sqrt (exact)
@@ -225,6 +234,14 @@ static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int
 }
 
 void GeodesicMapper::runHeap(GeodesicMap& out) {
+  if (neighbourCount() == 4)
+    runHeap<4>(out);
+  else
+    runHeap<8>(out);
+}
+
+template <int N>
+void GeodesicMapper::runHeap(GeodesicMap& out) {
   const auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
   auto* dist = out.distance_padded.ptr<float>(0);
   auto* pred = out.predecessor_padded.ptr<int>(0);
@@ -240,13 +257,21 @@ void GeodesicMapper::runHeap(GeodesicMap& out) {
     const auto [di, i] = heap_.back();
     heap_.pop_back();
     if (di > dist[i]) continue;  // stale entry: i was improved after this push
-    relax(i, di, pts, dist, pred, offsets_, max_dz, [&](int j, float nd) {
+    relax<N>(i, di, pts, dist, pred, offsets_, max_dz, [&](int j, float nd) {
       heap_.emplace_back(nd, j);
       std::push_heap(heap_.begin(), heap_.end(), cmp);
     });
   }
 }
 
+void GeodesicMapper::runBuckets(GeodesicMap& out) {
+  if (neighbourCount() == 4)
+    runBuckets<4>(out);
+  else
+    runBuckets<8>(out);
+}
+
+template <int N>
 void GeodesicMapper::runBuckets(GeodesicMap& out) {
   // Distances quantised into 1 mm buckets, popped in bucket order. Inside a
   // bucket the order is arbitrary, so a node may be improved after it was
@@ -260,27 +285,29 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
   // Entries are appended at a bucket's tail and read from its head: each
   // bucket is visited first in, first out, including nodes pushed into the
   // bucket being visited (edges shorter than a bucket).
-  entry_node_.clear();
-  entry_next_.clear();
+  // Entries in one pre-sized array, written by index: no capacity check per push.
   const std::size_t grid = out.distance_padded.total();
-  if (entry_node_.capacity() < 4 * grid) {  // re-pushes are rare: four per node is ample
-    entry_node_.reserve(4 * grid);
-    entry_next_.reserve(4 * grid);
-  }
+  if (entries_.size() < 4 * grid) entries_.resize(4 * grid);  // re-pushes are rare: four per node is ample
+  std::size_t used = 0;
   std::size_t top = 0;  // one past the highest used bucket
+  if (queued_in_.size() != grid) queued_in_.assign(grid, -1);  // -1 everywhere after every run
   const auto push = [&](int j, float nd) {
     const std::size_t b = bucketOf(nd);
+    // Already waiting in this bucket: that entry reads the improved distance
+    // when it is popped, so a second one would only repeat its expansion.
+    if (queued_in_[static_cast<std::size_t>(j)] == static_cast<int>(b)) return;
+    queued_in_[static_cast<std::size_t>(j)] = static_cast<int>(b);
     if (b >= bucket_head_.size()) {  // grows to the body's extent once
       bucket_head_.resize(b + 256, -1);
       bucket_tail_.resize(b + 256, -1);
     }
-    const int e = static_cast<int>(entry_node_.size());
-    entry_node_.push_back(j);
-    entry_next_.push_back(-1);
+    if (used == entries_.size()) entries_.resize(2 * used);  // never seen; correct all the same
+    const int e = static_cast<int>(used++);
+    entries_[static_cast<std::size_t>(e)] = {j, -1};
     if (bucket_tail_[b] < 0)
       bucket_head_[b] = e;
     else
-      entry_next_[static_cast<std::size_t>(bucket_tail_[b])] = e;
+      entries_[static_cast<std::size_t>(bucket_tail_[b])].next = e;
     bucket_tail_[b] = e;
     top = std::max(top, b + 1);
   };
@@ -291,11 +318,12 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
   }
   for (std::size_t cur = first; cur < top; ++cur) {
     // relax() may append to this very bucket: read the next link only after it.
-    for (int e = bucket_head_[cur]; e >= 0; e = entry_next_[static_cast<std::size_t>(e)]) {
-      const int i = entry_node_[static_cast<std::size_t>(e)];
+    for (int e = bucket_head_[cur]; e >= 0; e = entries_[static_cast<std::size_t>(e)].next) {
+      const int i = entries_[static_cast<std::size_t>(e)].node;
       const float di = dist[i];
       if (bucketOf(di) != cur) continue;  // stale: improved into a bucket already handled
-      relax(i, di, pts, dist, pred, offsets_, max_dz, push);
+      queued_in_[static_cast<std::size_t>(i)] = -1;  // improved again after this, it is pushed again
+      relax<N>(i, di, pts, dist, pred, offsets_, max_dz, push);
     }
     bucket_head_[cur] = bucket_tail_[cur] = -1;  // empty for the next run
   }

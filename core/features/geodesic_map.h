@@ -8,6 +8,7 @@
 // Speed: the buffers live in the output and in the mapper and are reused, so
 // a steady stream of frames of one size allocates nothing; the grid has a one
 // pixel off-body border so neighbours need no bounds checks.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -79,16 +80,23 @@ class GeodesicMapper {
   void bridgeIslands(GeodesicMap& out);
   void runHeap(GeodesicMap& out);
   void runBuckets(GeodesicMap& out);
+  template <int N> void runHeap(GeodesicMap& out);     // N neighbours
+  template <int N> void runBuckets(GeodesicMap& out);
   int neighbourCount() const { return params_.geodesic.neighbor_precision == 4 ? 4 : 8; }
 
   Params params_;
   RayTable rays_;
-  std::vector<int> offsets_;
+  std::array<int, 8> offsets_{};  // padded-index steps to the neighbours, the 4 cross ones first
   std::vector<std::pair<float, int>> heap_;
   // Bucket queue as FIFO lists in flat arrays (no vector per bucket, so a
   // frame with a fuller bucket than any before allocates nothing).
   std::vector<int> bucket_head_, bucket_tail_;  // entry index per bucket, -1 = empty
-  std::vector<int> entry_node_, entry_next_;
+  struct BucketEntry {
+    int node;
+    int next;  // the bucket's next entry, -1 = last
+  };
+  std::vector<BucketEntry> entries_;
+  std::vector<int> queued_in_;  // per node: the bucket holding its unexpanded entry, -1 = none
   std::vector<int> seeds_;
   std::vector<int> component_;
   std::vector<int> island_;
