@@ -25,6 +25,7 @@ class RayTable {
   }
   float rx(int u) const { return rx_[static_cast<std::size_t>(u)]; }
   float ry(int v) const { return ry_[static_cast<std::size_t>(v)]; }
+  const float* rx() const { return rx_.data(); }  // rx(u) for every u, contiguous (for SIMD)
 
  private:
   CameraIntrinsics camera_{0, 0, 0, 0, 0, 0};

@@ -80,6 +80,46 @@ cv::Rect nonZeroBox(const cv::Mat1b& mask) {
   return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
+// The points of pixels [u, stop) of one row that have a reading (X = rx * z,
+// Y = ry * z, z = mm / 1000), appended at `point`, which is advanced. Four at
+// a time where all four have one (the inside of a body), as the scalar code
+// computes them: the same floats.
+inline void backProjectRun(const std::uint16_t* d, const float* rx, float ry, int u, int stop,
+                           Eigen::Vector3f*& point) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are packed float triples");
+  int k = u;
+#if CV_SIMD128
+  const cv::v_float32x4 mm = cv::v_setall_f32(0.001f), vry = cv::v_setall_f32(ry);
+  for (; k + 4 <= stop; k += 4) {
+    const cv::v_uint32x4 raw = cv::v_load_expand(d + k);
+    if (cv::v_check_all(raw != cv::v_setzero_u32())) {
+      const cv::v_float32x4 z = cv::v_cvt_f32(cv::v_reinterpret_as_s32(raw)) * mm;
+      cv::v_store_interleave(point->data(), cv::v_load(rx + k) * z, vry * z, z);
+      point += 4;
+      continue;
+    }
+    for (int j = k; j < k + 4; ++j) {
+      if (d[j] == 0) continue;
+      const float z = d[j] * 0.001f;
+      *point++ = {rx[j] * z, ry * z, z};
+    }
+  }
+#endif
+  for (; k < stop; ++k) {
+    if (d[k] == 0) continue;
+    const float z = d[k] * 0.001f;
+    *point++ = {rx[k] * z, ry * z, z};
+  }
+}
+
+// Zeroes `rect` of `m` (a view: no allocation).
+void clearRect(cv::Mat1b& m, cv::Rect rect) {
+  rect &= cv::Rect(0, 0, m.cols, m.rows);
+  if (rect.empty()) return;
+  cv::Mat1b view = m(rect);
+  fillMat(view, std::uint8_t{0});
+}
+
 // How near a shadow-cut part must be to the user's outline to belong to it.
 int gapFor(int width) { return std::max(4, width / 50); }
 
@@ -103,6 +143,7 @@ void Segmenter::setParams(const Params& params) {
 void Segmenter::reset() {
   background_.reset();
   previous_map_.release();
+  previous_dirty_ = {};
   next_id_ = 1;
 }
 
@@ -117,6 +158,7 @@ SegmenterState Segmenter::saveState() const {
 void Segmenter::restoreState(const SegmenterState& state) {
   background_.restoreState(state.background);
   state.user_map.copyTo(previous_map_);
+  previous_dirty_ = cv::Rect(0, 0, previous_map_.cols, previous_map_.rows);  // anything may be set
   next_id_ = state.next_id;
 }
 
@@ -447,10 +489,9 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     const int pad = std::max(kernel_.cols, 1) / 2 + std::max(median, 1) / 2 + 2;
     roi = cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad) & frame_rect;
   }
-  // Zero outside the box, as the whole frame's erosion is there (a filter
-  // may read past the box's edge into its parent).
+  // Only the box of eroded_ is written and read (the median reads its view
+  // only, clamped to it), so nothing outside needs clearing.
   eroded_.create(h, w);
-  fillMat(eroded_, std::uint8_t{0});
   if (!roi.empty()) {
     // Erode (a defined rectangle: the 2012 kernel was uninitialised), then median.
     cv::Mat1b fg = out.foreground(roi), eroded = eroded_(roi);
@@ -475,8 +516,14 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
       static_cast<double>(w) * h / static_cast<double>(std::max(1, params_.segmentation.contours_factor));
   int n = 0;
   is_candidate_.assign(out.contours.size(), 0);
-  labels_.create(h, w);
-  fillMat(labels_, std::uint8_t{0});
+  // Labels are only ever filled inside the foreground's box (the contours
+  // lie in it), so clearing the last frame's box leaves the frame zero.
+  if (labels_.size() != depth.size()) {
+    labels_.create(h, w);
+    labels_dirty_ = frame_rect;
+  }
+  clearRect(labels_, labels_dirty_);
+  labels_dirty_ = roi;
   for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
     if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera)) continue;
@@ -576,24 +623,32 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
         for (int k = u; k < stop; ++k) map[k] = d[k] != 0 ? id : std::uint8_t{0};
         if (id == tracked_id) {
           for (int k = u; k < stop; ++k) mask[k] = d[k] != 0 ? 255 : 0;
-          // Sized first, then written through a pointer: no capacity check per point.
-          int readings = 0;
-          for (int k = u; k < stop; ++k) readings += d[k] != 0;
+          // Room for every pixel of the run (within the reserve), written
+          // through a pointer, then cut to the readings: no capacity check
+          // per point and no counting pass.
           const std::size_t first = out.points.size();
-          out.points.resize(first + static_cast<std::size_t>(readings));  // within the reserve
+          out.points.resize(first + static_cast<std::size_t>(stop - u));
           Eigen::Vector3f* point = out.points.data() + first;
-          for (int k = u; k < stop; ++k) {
-            if (d[k] == 0) continue;
-            const float z = d[k] * 0.001f;
-            *point++ = {rays_.rx(k) * z, ry * z, z};
-          }
+          backProjectRun(d, rays_.rx(), ry, u, stop, point);
+          out.points.resize(static_cast<std::size_t>(point - out.points.data()));
         }
       }
       u = nextNonZero(l, stop, end);
     }
   }
   out.user_pixels = static_cast<int>(out.points.size());
-  out.user_map.copyTo(previous_map_);
+  // The map is zero outside `area`: copy that, clear the rest of what the
+  // last copy wrote (the same as copying the whole map, 300 KB less traffic).
+  if (previous_map_.size() != depth.size()) {
+    previous_map_.create(h, w);
+    previous_dirty_ = frame_rect;
+  }
+  clearRect(previous_map_, previous_dirty_);
+  if (!area.empty()) {
+    cv::Mat1b into = previous_map_(area);
+    out.user_map(area).copyTo(into);
+  }
+  previous_dirty_ = area;
   if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
 }
 

@@ -95,7 +95,9 @@ class Segmenter {
   ContourTracer tracer_;
   ContourFiller filler_;
   cv::Mat1b labels_;       // candidate index + 1 per filled contour
+  cv::Rect labels_dirty_;  // where labels_ may be non-zero
   cv::Mat1b previous_map_;
+  cv::Rect previous_dirty_;  // where previous_map_ may be non-zero
   cv::Mat kernel_;
   int next_id_ = 1;
   // Per-candidate bookkeeping, fixed size: at most kMaxUsers components.
