@@ -63,9 +63,18 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   out.predecessor_padded.create(h + 2, stride);
   out.points_padded.create(h + 2, stride);
   out.islands.create(h, w);
-  fillMat(out.distance_padded, -1.0f);
   fillMat(out.predecessor_padded, -1);
-  fillMat(out.points_padded, cv::Vec3f(0, 0, 0));
+  // Distances and points: the one-cell border here, every inner cell in the
+  // back-projection below (one write per cell instead of a fill and a write).
+  for (const int row : {0, h + 1}) {
+    std::fill_n(out.distance_padded.ptr<float>(row), stride, -1.0f);
+    std::fill_n(out.points_padded.ptr<cv::Vec3f>(row), stride, cv::Vec3f(0, 0, 0));
+  }
+  for (int row = 1; row <= h; ++row)
+    for (const int col : {0, stride - 1}) {
+      out.distance_padded(row, col) = -1.0f;
+      out.points_padded(row, col) = cv::Vec3f(0, 0, 0);
+    }
 
   // The 4-neighbourhood first: with 4 neighbours only those are read.
   offsets_ = {-1, 1, -stride, stride, -stride - 1, -stride + 1, stride - 1, stride + 1};
@@ -82,9 +91,13 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
     const float ry = rays_.ry(y);
     for (int x = 0; x < w; ++x) {
       const int u = x * step;
-      if (!m[u] || d[u] == 0) continue;
-      const float z = d[u] * 0.001f;
       const int i = (y + 1) * stride + x + 1;
+      if (!m[u] || d[u] == 0) {
+        pts[i] = {0, 0, 0};
+        dist[i] = -1;  // not on the body
+        continue;
+      }
+      const float z = d[u] * 0.001f;
       pts[i] = {rays_.rx(x) * z, ry * z, z};
       dist[i] = std::numeric_limits<float>::infinity();  // on the body, not reached yet
       ++out.body_pixels;
@@ -215,11 +228,14 @@ template <int N, class Push>
 static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int* pred,
                          const std::array<int, 8>& offsets, float max_dz, Push&& push) {
   const cv::Vec3f& p = pts[i];
+#pragma GCC unroll 8
   for (int k = 0; k < N; ++k) {
     const int j = i + offsets[static_cast<std::size_t>(k)];
     const float dj = dist[j];
-    if (dj < 0) continue;  // off the body (the padding is off the body too)
-    if (dj <= di) continue;  // di + a length >= di >= dj: no improvement, skip the sqrt (exact)
+    // One test for both: off the body (< 0; the padding is off the body too)
+    // and at or below di (di + a length >= di >= dj: no improvement, so the
+    // sqrt is skipped, exactly). di >= 0, so dj < 0 implies dj <= di.
+    if (dj <= di) continue;
     const cv::Vec3f& q = pts[j];
     const float dz = q[2] - p[2];
     if (std::abs(dz) > max_dz) continue;  // a depth step: not the same surface
@@ -281,7 +297,8 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
   auto* dist = out.distance_padded.ptr<float>(0);
   auto* pred = out.predecessor_padded.ptr<int>(0);
   const float max_dz = static_cast<float>(params_.geodesic.max_z_dist);
-  const auto bucketOf = [](float d) { return static_cast<std::size_t>(d / kBucketWidth); };
+  // (through int: a float to size_t conversion costs a compare and a branch)
+  const auto bucketOf = [](float d) { return static_cast<std::size_t>(static_cast<int>(d / kBucketWidth)); };
   // Entries are appended at a bucket's tail and read from its head: each
   // bucket is visited first in, first out, including nodes pushed into the
   // bucket being visited (edges shorter than a bucket).
