@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/mat_fill.h"
@@ -64,11 +65,27 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   bands_.create(rh + 2, ps);
   fillMat(bands_, -1);
   labels_.assign(static_cast<std::size_t>(ps) * static_cast<std::size_t>(rh + 2), -1);
+  // The smoothed distances on the same padded grid, so the flood reads them
+  // by cell index (no division back to x and y per cell).
+  smoothed_padded_.create(rh + 2, ps);
   for (int y = 0; y < rh; ++y) {
     const auto* r = resized_.ptr<float>(y);
     const auto* s = smoothed_.ptr<float>(y);
     auto* b = bands_.ptr<int>(y + 1) + 1;
-    for (int x = 0; x < rw; ++x) b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
+    std::copy_n(s, rw, smoothed_padded_.ptr<float>(y + 1) + 1);
+    int x = 0;
+#if CV_SIMD128
+    // Four at a time (GCC leaves the division with its condition scalar);
+    // divps and the truncation give the scalar loop's values.
+    const cv::v_float32x4 zero = cv::v_setzero_f32(), width = cv::v_setall_f32(band_width);
+    const cv::v_int32x4 none = cv::v_setall_s32(-1);
+    for (; x + 4 <= rw; x += 4) {
+      const cv::v_float32x4 rv = cv::v_load(r + x), sv = cv::v_load(s + x);
+      const cv::v_int32x4 off = cv::v_reinterpret_as_s32((rv < zero) | (sv < zero));
+      cv::v_store(b + x, cv::v_select(off, none, cv::v_trunc(sv / width)));
+    }
+#endif
+    for (; x < rw; ++x) b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
   }
 
   // Iso-patches: 8-connected regions of one band, flooded with an explicit
@@ -77,7 +94,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   tips_.clear();
   int* labels = labels_.data();
   const int* bands = bands_.ptr<int>(0);
-  const float* smooth = smoothed_.ptr<float>(0);
+  const float* smooth = smoothed_padded_.ptr<float>(0);
   const int neighbours[8] = {-ps - 1, -ps, -ps + 1, -1, 1, ps - 1, ps, ps + 1};
   for (int y = 0; y < rh; ++y) {
     for (int x = 0; x < rw; ++x) {
@@ -93,9 +110,8 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
       while (!stack_.empty()) {
         const int i = stack_.back();
         stack_.pop_back();
-        const int ix = i % ps - 1, iy = i / ps - 1;
-        const float here = smooth[iy * rw + ix];
-        if (here > tip.distance) tip = {here, {ix, iy}};
+        const float here = smooth[i];  // (the border's values are never read: band -1)
+        if (here > tip.distance) tip = {here, {i % ps - 1, i / ps - 1}};
         for (const int off : neighbours) {
           const int j = i + off;
           if (bands[j] > band) higher_neighbour = true;
