@@ -30,6 +30,7 @@ add_library(opensf_core STATIC
   sources/live_source.cpp
   segmentation/background_model.cpp
   segmentation/contours.cpp
+  segmentation/no_background.cpp
   segmentation/segmenter.cpp
   features/geodesic_map.cpp
   features/feature_detector.cpp

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 
-#include <Eigen/Eigenvalues>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -19,14 +18,8 @@ constexpr float kMinPersonHeight = 0.4f;
 constexpr float kMaxPersonHeight = 2.6f;
 constexpr float kMaxPersonWidth = 2.5f;
 
-// Floor search (background none): inlier band and how much floor there must be.
-constexpr float kFloorInlier = 0.03f;     // RANSAC inlier distance
-constexpr float kFloorClearance = 0.06f;  // pixels this close above the floor are floor
-constexpr float kFloorMinExtent = 1.0f;   // in x and z: a person's arms are not a floor
-constexpr float kFloorMinNormalY = 0.8f;  // |n.y|: the floor faces up within ~37 degrees (camera pitch)
-constexpr float kFloorMaxNormalX = 0.35f; // |n.x|: and the camera is not rolled much
-constexpr int kFloorIterations = 150;
-constexpr int kFloorSamples = 3000;
+// Background none: pixels this close above the floor are floor.
+constexpr float kFloorClearance = 0.06f;
 
 // The first u in [u, end) with a non-zero value, end if none; eight at a
 // time across the empty parts of a row.
@@ -80,6 +73,9 @@ cv::Rect nonZeroBox(const cv::Mat1b& mask) {
   return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
+// attachParts: no limit on a part's area.
+constexpr double kNoAreaLimit = 1e30;
+
 // How near a shadow-cut part must be to the user's outline to belong to it.
 int gapFor(int width) { return std::max(4, width / 50); }
 
@@ -90,6 +86,7 @@ SegmenterState SegmenterState::clone() const {
   copy.background = background.clone();
   copy.user_map = user_map.clone();
   copy.next_id = next_id;
+  copy.user_id = user_id;
   return copy;
 }
 
@@ -104,6 +101,7 @@ void Segmenter::reset() {
   background_.reset();
   previous_map_.release();
   next_id_ = 1;
+  previous_user_id_ = 0;
 }
 
 SegmenterState Segmenter::saveState() const {
@@ -111,6 +109,7 @@ SegmenterState Segmenter::saveState() const {
   state.background = background_.saveState();
   state.user_map = previous_map_.clone();
   state.next_id = next_id_;
+  state.user_id = previous_user_id_;
   return state;
 }
 
@@ -118,6 +117,7 @@ void Segmenter::restoreState(const SegmenterState& state) {
   background_.restoreState(state.background);
   state.user_map.copyTo(previous_map_);
   next_id_ = state.next_id;
+  previous_user_id_ = state.user_id;
 }
 
 void Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background,
@@ -226,79 +226,9 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
   }
 }
 
-void Segmenter::findFloor(const cv::Mat1w& depth, FloorPlane& floor) {
-  floor = {};
-  const int max_mm = static_cast<int>(params_.segmentation.max_depth * 1000.0);
-  const int step = std::max(1, static_cast<int>(std::sqrt(double(depth.rows) * depth.cols / kFloorSamples)));
-  samples_.clear();
-  for (int v = 0; v < depth.rows; v += step) {
-    const auto* d = depth.ptr<std::uint16_t>(v);
-    for (int u = 0; u < depth.cols; u += step) {
-      if (d[u] == 0 || d[u] >= max_mm) continue;
-      const float z = d[u] * 0.001f;
-      samples_.emplace_back(rays_.rx(u) * z, rays_.ry(v) * z, z);
-    }
-  }
-  const int n = static_cast<int>(samples_.size());
-  if (n < 50) return;
-  cv::RNG rng(0x0F5F);  // fixed seed: the same frame always gives the same floor
-  int best_count = 0;
-  Eigen::Vector3f best_normal{0, -1, 0};
-  float best_d = 0;
-  for (int it = 0; it < kFloorIterations; ++it) {
-    const auto& a = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
-    const auto& b = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
-    const auto& c = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
-    Eigen::Vector3f normal = (b - a).cross(c - a);
-    const float len = normal.norm();
-    if (len < 1e-6f) continue;
-    normal /= len;
-    if (std::abs(normal.y()) < kFloorMinNormalY || std::abs(normal.x()) > kFloorMaxNormalX) continue;
-    const float d = -normal.dot(a);
-    int count = 0;
-    for (const auto& p : samples_) count += std::abs(normal.dot(p) + d) < kFloorInlier;
-    if (count > best_count) {
-      best_count = count;
-      best_normal = normal;
-      best_d = d;
-    }
-  }
-  if (best_count < std::max(30, n / 20)) return;
-  // Refine by least squares on the inliers; check it is floor-sized.
-  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = Eigen::Vector3f::Constant(-1e9f);
-  int count = 0;
-  for (const auto& p : samples_) {
-    if (std::abs(best_normal.dot(p) + best_d) >= kFloorInlier) continue;
-    mean += p;
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-    ++count;
-  }
-  mean /= static_cast<float>(count);
-  if (hi.x() - lo.x() < kFloorMinExtent || hi.z() - lo.z() < kFloorMinExtent) return;
-  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
-  for (const auto& p : samples_) {
-    if (std::abs(best_normal.dot(p) + best_d) >= kFloorInlier) continue;
-    const Eigen::Vector3f q = p - mean;
-    cov += q * q.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver(cov);
-  Eigen::Vector3f normal = solver.eigenvectors().col(0);  // smallest eigenvalue
-  if (std::abs(normal.y()) < kFloorMinNormalY || std::abs(normal.x()) > kFloorMaxNormalX) normal = best_normal;
-  float d = -normal.dot(mean);
-  if (d < 0) {  // the camera (origin) is on the positive side: "above the floor" > 0
-    normal = -normal;
-    d = -d;
-  }
-  floor.found = true;
-  floor.normal = normal;
-  floor.d = d;
-}
-
 void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out) {
-  findFloor(depth, out.floor);
   const int max_mm = static_cast<int>(params_.segmentation.max_depth * 1000.0);
+  floor_fitter_.fit(depth, rays_, max_mm, out.floor);
   // Depth discontinuities split touching objects: a step larger than the
   // subtraction threshold between neighbours is an object border.
   const int edge_mm = static_cast<int>(std::lround(params_.segmentation.threshold * 1000.0));
@@ -381,10 +311,12 @@ void Segmenter::assignIds(int n) {
   }
 }
 
-void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
+void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, double max_part_area) {
   // A hand in front of the body is often cut off the silhouette by its own
   // depth shadow: small outlines (too small to be a user) within a few pixels
-  // of the tracked user's outline are part of that user.
+  // of the tracked user's outline are part of that user. Without a background
+  // the outlines near a user also include walls and furniture split off at
+  // depth edges, so there only outlines smaller than max_part_area count.
   const auto& outline = out.contours[static_cast<std::size_t>(user.contour)];
   const int gap = gapFor(out.foreground.cols);
   const cv::Rect reach(user.box.x - gap, user.box.y - gap, user.box.width + 2 * gap, user.box.height + 2 * gap);
@@ -396,6 +328,7 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
     const auto& part = out.contours[i];
     if (is_candidate_[i] || part.size() < 8) continue;
     if ((cv::boundingRect(part) & reach).empty()) continue;
+    if (max_part_area < kNoAreaLimit && cv::contourArea(part) >= max_part_area) continue;
     const std::size_t part_stride = std::max<std::size_t>(1, part.size() / 64);
     bool near = false;
     for (std::size_t a = 0; a < part.size() && !near; a += part_stride)
@@ -405,6 +338,19 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
       }
     if (near) filler_.fill(labels_, part, label);
   }
+}
+
+const UserInfo* Segmenter::chooseWithoutBackground(const std::vector<UserInfo>& users) const {
+  // Without a background, a chair or a shelf can pass for a person seated or
+  // cut off by the image's bottom: one standing on the floor comes first, the
+  // largest of them. The user tracked last frame stays while nobody ranks
+  // above it (a person squatting or bending keeps the track).
+  const UserInfo* best = nullptr;
+  for (const auto& info : users)  // largest first
+    if (!best || (info.on_floor && !best->on_floor)) best = &info;
+  for (const auto& info : users)
+    if (info.id == previous_user_id_ && (info.on_floor || !best->on_floor)) return &info;
+  return best;
 }
 
 void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out) {
@@ -481,8 +427,20 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
     if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera)) continue;
     filler_.fill(labels_, contour, static_cast<std::uint8_t>(n + 1));
+    bool on_floor = false;
+    if (background_.method() == BackgroundMethod::None && out.floor.found) {
+      // Without a background, walls, furniture and floor remnants are components
+      // too: only a person's shape above the floor makes a user.
+      const PersonShape shape = person_test_.measure(labels_, static_cast<std::uint8_t>(n + 1), cv::boundingRect(contour),
+                                                     depth, rays_, camera, out.floor);
+      if (!PersonTest::isPerson(shape)) {
+        filler_.fill(labels_, contour, 0);
+        continue;
+      }
+      on_floor = PersonTest::onFloor(shape);
+    }
     is_candidate_[static_cast<std::size_t>(i)] = 1;
-    candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};
+    candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i, .on_floor = on_floor};
     overlap_[static_cast<std::size_t>(n)].fill(0);
     sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
     ++n;
@@ -543,7 +501,9 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   std::sort(out.users.begin(), out.users.end(),
             [](const UserInfo& a, const UserInfo& b) { return a.pixels != b.pixels ? a.pixels > b.pixels : a.id < b.id; });
   const UserInfo* tracked = nullptr;
-  if (params_.segmentation.user == 0) {
+  if (params_.segmentation.user == 0 && background_.method() == BackgroundMethod::None) {
+    tracked = chooseWithoutBackground(out.users);
+  } else if (params_.segmentation.user == 0) {
     if (!out.users.empty()) tracked = &out.users.front();
   } else {
     for (const auto& info : out.users)
@@ -552,7 +512,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   if (tracked) {
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;
-    attachParts(*tracked, out);
+    attachParts(*tracked, out, background_.method() == BackgroundMethod::None ? min_area : kNoAreaLimit);
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
@@ -594,6 +554,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
   out.user_pixels = static_cast<int>(out.points.size());
   out.user_map.copyTo(previous_map_);
+  previous_user_id_ = out.user_id;
   if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
 }
 

@@ -15,6 +15,7 @@
 #include "core/camera/ray_table.h"
 #include "core/segmentation/background_model.h"
 #include "core/segmentation/contours.h"
+#include "core/segmentation/no_background.h"
 #include "core/segmentation/segmentation_params.h"
 
 namespace opensf {
@@ -25,13 +26,7 @@ struct UserInfo {
   cv::Rect box;
   cv::Point2f centroid;    // of those pixels
   int contour = -1;        // index into UserSegment::contours
-};
-
-// A floor plane n.p + d = 0, n pointing to the camera side (background none).
-struct FloorPlane {
-  bool found = false;
-  Eigen::Vector3f normal{0, -1, 0};
-  float d = 0;
+  bool on_floor = false;   // background none: its feet are on the fitted floor
 };
 
 struct UserSegment {
@@ -51,6 +46,7 @@ struct SegmenterState {
   BackgroundState background;
   cv::Mat1b user_map;  // the previous frame's, for stable ids
   int next_id = 1;
+  int user_id = 0;     // the previous frame's tracked user (background none keeps it)
   SegmenterState clone() const;
 };
 
@@ -79,11 +75,11 @@ class Segmenter {
   void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);
   void erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst);
   void binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst);
-  void findFloor(const cv::Mat1w& depth, FloorPlane& floor);
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground, const cv::Mat1w& depth,
                    const CameraIntrinsics& camera);
   void assignIds(int candidates);
-  void attachParts(const UserInfo& user, const UserSegment& out);
+  const UserInfo* chooseWithoutBackground(const std::vector<UserInfo>& users) const;
+  void attachParts(const UserInfo& user, const UserSegment& out, double max_part_area);
 
   Params params_;
   BackgroundModel background_;
@@ -98,6 +94,7 @@ class Segmenter {
   cv::Mat1b previous_map_;
   cv::Mat kernel_;
   int next_id_ = 1;
+  int previous_user_id_ = 0;
   // Per-candidate bookkeeping, fixed size: at most kMaxUsers components.
   static constexpr int kMaxUsers = 32;
   std::array<std::array<int, 256>, kMaxUsers> overlap_{};
@@ -106,7 +103,8 @@ class Segmenter {
   std::array<int, 256> id_of_label_{};
   std::vector<std::uint16_t> scratch_;
   std::vector<char> is_candidate_;
-  std::vector<Eigen::Vector3f> samples_;
+  FloorFitter floor_fitter_;  // background none
+  PersonTest person_test_;
 };
 
 }  // namespace opensf
