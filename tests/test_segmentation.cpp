@@ -5,6 +5,7 @@
 
 #include "core/io/depth_png.h"
 #include "core/segmentation/segmenter.h"
+#include "core/synthetic/synthetic_source.h"
 #include "core/util/error.h"
 #include "tests/test_support.h"
 
@@ -176,24 +177,118 @@ TEST(Segmentation, SaveRestoreGivesTheSameFrame) {
   EXPECT_EQ(cv::norm(a.user_map, b.user_map, cv::NORM_INF), 0);
 }
 
-TEST(Segmentation, NoBackgroundOnAFullSceneDoesNotBreak) {
-  // KNOWN LIMITATION: on this frame the floor fit does not find the floor
-  // (the constrained RANSAC either rejects every plane or picks a wall
-  // corner), so the walking person stays joined to the floor and is not the
-  // tracked user. This test only holds what is true today: no crash, finite
-  // output, components found. The person region (x 100..190, y 60..235,
-  // hand-checked) is what a working floor removal must give.
+// A level camera 1.0 m above the floor looking at a wall 3.5 m away, a
+// 0.3 x 1.7 m "person" standing on the floor 2.5 m away (kinectV1 160x120).
+struct Room {
+  cv::Mat1w depth;
+  cv::Rect person;
+};
+Room handMadeRoom() {
+  Room room{cv::Mat1w(kH, kW, std::uint16_t{3500}), {}};
+  const auto& c = kCamera;
+  for (int v = 0; v < kH; ++v) {
+    const double ry = (v - c.cy) / c.fy;
+    const double floor_z = ry > 0 ? 1.0 / ry : 1e9;  // where the ray meets the floor
+    for (int u = 0; u < kW; ++u)
+      if (floor_z < 3.5) room.depth(v, u) = static_cast<std::uint16_t>(std::lround(floor_z * 1000));
+  }
+  const double z = 2.5;
+  const int u0 = static_cast<int>(std::lround(c.cx + c.fx * -0.15 / z)), u1 = static_cast<int>(std::lround(c.cx + c.fx * 0.15 / z));
+  const int v0 = static_cast<int>(std::lround(c.cy + c.fy * (1.0 - 1.7) / z)), v1 = static_cast<int>(std::lround(c.cy + c.fy * 1.0 / z));
+  room.person = cv::Rect(u0, v0, u1 - u0, v1 - v0);
+  room.depth(room.person).setTo(2500);
+  return room;
+}
+
+// Of `mask`'s pixels, the fraction inside `box`; of `box`, the fraction `mask` covers.
+std::pair<double, double> insideAndCovered(const cv::Mat1b& mask, cv::Rect box) {
+  const double total = cv::countNonZero(mask);
+  const double inside = cv::countNonZero(mask(box & cv::Rect(0, 0, mask.cols, mask.rows)));
+  return {total > 0 ? inside / total : 0.0, inside / box.area()};
+}
+
+TEST(Segmentation, NoBackgroundRemovesTheFloorAndFindsThePersonStandingOnIt) {
+  // The feet touch the floor at the same depth: only the floor's removal
+  // separates the person from it (and from the wall the floor runs into).
+  const Room room = handMadeRoom();
+  Segmenter seg(params("none"));
+  UserSegment out;
+  seg.process(room.depth, kCamera, out);
+  ASSERT_TRUE(out.floor.found);
+  EXPECT_NEAR(out.floor.d, 1.0, 0.03);                 // the camera's height
+  EXPECT_GT(-out.floor.normal.y(), std::cos(3 * CV_PI / 180));  // up, within 3 degrees
+  // No floor pixel left in the foreground: the rows below the feet are empty.
+  const int below_feet = room.person.y + room.person.height + 2;
+  EXPECT_EQ(cv::countNonZero(out.foreground.rowRange(below_feet, kH)), 0);
+  ASSERT_NE(out.user_id, 0);
+  const auto [inside, covered] = insideAndCovered(out.user_mask, room.person);
+  EXPECT_GT(inside, 0.99);
+  EXPECT_GT(covered, 0.8);  // less the ring the filters take and the feet within the floor clearance
+}
+
+TEST(Segmentation, NoBackgroundFloorOnlyWhenThereIsOne) {
+  // A wall and a box, no floor: no plane facing up qualifies.
+  Segmenter seg(params("none"));
+  UserSegment out;
+  seg.process(scene(60), kCamera, out);
+  EXPECT_FALSE(out.floor.found);
+}
+
+TEST(Segmentation, NoBackgroundOnASyntheticFrameTracksThePerson) {
+  // The synthetic room has a floor, a grazing side wall and a cabinet beside
+  // the person: the tracked user must be the person, not those.
+  SyntheticParams small;
+  small.resolution = "320x240";
+  auto source = openSyntheticSource("synthetic:still", small);
+  Frame frame;
+  source->render(source->clip().frameCount() * 3 / 5, frame);
+  ASSERT_TRUE(frame.truth.has_value());
+  Segmenter seg(params("none"));
+  UserSegment out;
+  seg.process(frame.depth, source->info().intrinsics, out);
+  ASSERT_TRUE(out.floor.found);
+  const cv::Mat1b& truth = frame.truth->person_mask;
+  const double mask = cv::countNonZero(out.user_mask), person = cv::countNonZero(truth);
+  const double both = cv::countNonZero(out.user_mask & truth);
+  ASSERT_GT(mask, 0);
+  EXPECT_GT(both / mask, 0.95);  // what is tracked is the person
+  // and about as much of the person as background first gives (the empty room is frame 0)
+  Frame empty;
+  source->render(0, empty);
+  Segmenter first(params("first"));
+  UserSegment with_background;
+  first.process(empty.depth, source->info().intrinsics, with_background);
+  first.process(frame.depth, source->info().intrinsics, with_background);
+  const double first_both = cv::countNonZero(with_background.user_mask & truth);
+  EXPECT_GT(both, 0.85 * first_both) << "none " << both / person << " of the person, first " << first_both / person;
+}
+
+TEST(Segmentation, NoBackgroundOnTheRealFullSceneTracksThePerson) {
+  // ITOP: a person walking in a room, wall, floor and furniture in view. The
+  // box is hand-checked on the depth image (head top row 72, the hands at
+  // columns 110 and 182, the feet at the bottom). The mask is the person's
+  // head, arms, torso and legs; a blob at 2.1 m in front of the legs
+  // (columns 155..176, rows 150..197, 0.9 m nearer than the body) is attached
+  // as a part cut off at a depth edge (it is most likely the raised leg).
   OPENSF_REQUIRE_REAL_DATA(dir, "itop");
   const cv::Mat1w depth = readDepthPng(dir / "itop-walk.png");
   const CameraIntrinsics camera{320, 240, 285.71, 285.71, 160, 120};
   Segmenter seg(params("none"));
   UserSegment out;
   seg.process(depth, camera, out);
-  EXPECT_GT(out.contours.size(), 1u);
+  ASSERT_TRUE(out.floor.found);
+  EXPECT_LT(out.floor.normal.y(), -0.9f);  // facing up (camera y is down), the camera pitched a little
+  EXPECT_GT(out.floor.d, 0.8f);            // a camera at head height or so
+  EXPECT_LT(out.floor.d, 2.0f);
+  ASSERT_NE(out.user_id, 0);
+  const cv::Rect person(105, 68, 82, 172);
+  const auto [inside, covered] = insideAndCovered(out.user_mask, person);
+  EXPECT_GT(inside, 0.98);
+  EXPECT_GT(covered, 0.3);  // a walking silhouette fills about a third of its box
+  const cv::Rect box = cv::boundingRect(out.user_mask);
+  EXPECT_GT(box.height, person.height * 0.85);  // head to feet
+  EXPECT_GT(box.width, person.width * 0.75);    // hand to hand
   for (const auto& p : out.points) ASSERT_TRUE(p.allFinite());
-  if (out.floor.found) {
-    EXPECT_TRUE(out.floor.normal.allFinite());
-  }
 }
 
 }  // namespace

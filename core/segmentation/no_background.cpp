@@ -24,6 +24,7 @@ constexpr float kPersonMaxTop = 2.3f;      // nobody is taller
 constexpr float kPersonMaxBottom = 0.3f;   // standing or sitting on the floor (its feet)
 constexpr float kPersonMaxWidth = 2.2f;    // arms spread
 constexpr float kPersonMaxDepth = 1.3f;    // arms reaching forward; a grazing wall is deeper
+constexpr float kPiecesMaxDepthGap = 0.5f; // legs and upper body of one person: median depths this close
 
 bool floorFacing(const Eigen::Vector3f& n) {
   return std::abs(n.y()) >= kFloorMinNormalY && std::abs(n.x()) <= kFloorMaxNormalX;
@@ -159,14 +160,29 @@ PersonShape PersonTest::measure(const cv::Mat1b& labels, std::uint8_t label, cv:
   if (heights_.empty()) return shape;
   shape.top = quantile(heights_, 0.98);
   shape.bottom = quantile(heights_, 0.02);
-  const float z_mid = quantile(depths_, 0.5);
-  shape.width = static_cast<float>(box.width * z_mid / camera.fx);
+  shape.median_depth = quantile(depths_, 0.5);
+  shape.width = static_cast<float>(box.width * shape.median_depth / camera.fx);
   shape.depth_extent = quantile(depths_, 0.95) - quantile(depths_, 0.05);
   shape.cut_at_bottom = box.y + box.height >= depth.rows - 2;
   return shape;
 }
 
 bool PersonTest::onFloor(const PersonShape& s) { return !s.cut_at_bottom && s.bottom <= kPersonMaxBottom; }
+
+bool PersonTest::isPersonInTwoPieces(const PersonShape& legs, cv::Rect legs_box, const PersonShape& upper,
+                                     cv::Rect upper_box, int gap) {
+  if (!onFloor(legs) || legs.top >= kPersonMinTop || upper.bottom <= legs.bottom) return false;
+  if (std::abs(upper.median_depth - legs.median_depth) > kPiecesMaxDepthGap) return false;
+  const int overlap = std::min(legs_box.x + legs_box.width, upper_box.x + upper_box.width) - std::max(legs_box.x, upper_box.x);
+  if (overlap <= 0 || upper_box.y + upper_box.height + gap < legs_box.y) return false;
+  PersonShape joined = upper;
+  joined.bottom = legs.bottom;
+  joined.cut_at_bottom = false;
+  const cv::Rect box = legs_box | upper_box;
+  joined.width = upper.width * static_cast<float>(box.width) / static_cast<float>(std::max(1, upper_box.width));
+  joined.depth_extent = std::max(upper.depth_extent, legs.depth_extent);
+  return isPerson(joined);
+}
 
 bool PersonTest::isPerson(const PersonShape& s) {
   return s.top >= kPersonMinTop && s.top <= kPersonMaxTop && s.width <= kPersonMaxWidth &&

@@ -47,6 +47,7 @@ struct PersonShape {
   float bottom = 0;       // of its lowest part (2nd percentile)
   float width = 0;        // box width at its median depth
   float depth_extent = 0; // 5th to 95th percentile of z
+  float median_depth = 0; // z
   bool cut_at_bottom = false;  // touches the image's bottom row: its feet may be out of view
 };
 
@@ -61,6 +62,11 @@ class PersonTest {
   static bool isPerson(const PersonShape& shape);
   // Its feet are in view, on the floor.
   static bool onFloor(const PersonShape& shape);
+  // Legs on the floor too short to be a person and, at most `gap` pixels above
+  // them and overlapping them in columns, an upper body at about their depth
+  // that together have a person's height and width.
+  static bool isPersonInTwoPieces(const PersonShape& legs, cv::Rect legs_box, const PersonShape& upper,
+                                  cv::Rect upper_box, int gap);
 
  private:
   std::vector<float> heights_, depths_;

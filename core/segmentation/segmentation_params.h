@@ -15,7 +15,8 @@ struct BackgroundParams {
     v({.key = "background.method", .label = "Background model",
        .doc = "first: the first frame is the background (BackgroundFirst); median: per-pixel "
               "median of the first frames; running: running average of background pixels; "
-              "none: no background frame (floor plane, far range and depth edges removed). A "
+              "none: no background frame (floor plane, far range and depth edges removed, person-shaped "
+              "components above the floor are users). A "
               "background pixel with no reading never masks a valid pixel.",
        .choices = {"first", "median", "running", "none"}, .manual = "BackgroundFirst"},
       &method);
@@ -38,6 +39,7 @@ struct SegmentationParams {
   int contours_factor = 300;
   int user = 0;
   double max_depth = 4.0;
+  double depth_edge = 0.15;
 
   void visit(const ParamVisitor& v) {
     v({.key = "segmentation.threshold", .label = "Threshold", .unit = "m",
@@ -61,7 +63,8 @@ struct SegmentationParams {
        .min = 1, .max = 10000, .step = 10, .manual = "setContoursFactor"},
       &contours_factor);
     v({.key = "segmentation.user", .label = "Tracked user",
-       .doc = "Id of the user (from the user map) whose silhouette is tracked; 0 = the largest.",
+       .doc = "Id of the user (from the user map) whose silhouette is tracked; 0 = the largest "
+              "(background none: the largest standing on the floor, kept while it stays).",
        .min = 0, .max = 255, .step = 1},
       &user);
     v({.key = "segmentation.max_depth", .label = "Max depth", .unit = "m",
@@ -69,6 +72,12 @@ struct SegmentationParams {
               "saturated range) and never part of a user.",
        .min = 0.5, .max = 10.0, .step = 0.05},
       &max_depth);
+    v({.key = "segmentation.depth_edge", .label = "Depth edge", .unit = "m",
+       .doc = "background none: a step larger than this between neighbouring readings is an object "
+              "border (the farther side is cut); smaller steps, such as an arm in front of the body, "
+              "keep one component.",
+       .min = 0.02, .max = 2.0, .step = 0.01},
+      &depth_edge);
   }
 };
 

@@ -73,8 +73,11 @@ cv::Rect nonZeroBox(const cv::Mat1b& mask) {
   return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
-// attachParts: no limit on a part's area.
-constexpr double kNoAreaLimit = 1e30;
+// Background none: how far in front of (behind) the user's median depth a
+// part cut off it at a depth edge may be, metres; how high a part may reach.
+constexpr float kPartMaxInFront = 1.0f;
+constexpr float kPartMaxBehind = 0.35f;
+constexpr float kPersonMaxTop = 2.3f;
 
 // How near a shadow-cut part must be to the user's outline to belong to it.
 int gapFor(int width) { return std::max(4, width / 50); }
@@ -229,9 +232,9 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
 void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out) {
   const int max_mm = static_cast<int>(params_.segmentation.max_depth * 1000.0);
   floor_fitter_.fit(depth, rays_, max_mm, out.floor);
-  // Depth discontinuities split touching objects: a step larger than the
-  // subtraction threshold between neighbours is an object border.
-  const int edge_mm = static_cast<int>(std::lround(params_.segmentation.threshold * 1000.0));
+  // Depth discontinuities split objects that overlap in the image: a step
+  // larger than segmentation.depth_edge between neighbours is an object border.
+  const int edge_mm = static_cast<int>(std::lround(params_.segmentation.depth_edge * 1000.0));
   const FloorPlane& floor = out.floor;
   const int w = depth.cols, h = depth.rows;
   for (int v = 0; v < h; ++v) {
@@ -248,10 +251,13 @@ void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment&
                              floor.normal.z() * z + floor.d;
         fore = height > kFloorClearance;
       }
-      if (fore) {
-        const int left = u > 0 ? d[u - 1] : 0, right = u + 1 < w ? d[u + 1] : 0;
-        const auto step = [&](int n) { return n != 0 && std::abs(n - z_mm) > edge_mm; };
-        fore = !(step(left) || step(right) || step(up[u]) || step(down[u]));
+          if (fore) {
+        // Only the far side of a step is cut (a ring one pixel wide around
+        // the nearer object), so a person keeps its outline; all eight
+        // neighbours, so no diagonal joins the two sides.
+        const int l = std::max(0, u - 1), r = std::min(w - 1, u + 1);
+        const auto closer = [&](int n) { return n != 0 && z_mm - n > edge_mm; };
+        for (int x = l; x <= r && fore; ++x) fore = !(closer(up[x]) || closer(d[x]) || closer(down[x]));
       }
       f[u] = fore ? 255 : 0;
     }
@@ -311,12 +317,15 @@ void Segmenter::assignIds(int n) {
   }
 }
 
-void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, double max_part_area) {
+void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, const cv::Mat1w& depth,
+                            const CameraIntrinsics& camera) {
   // A hand in front of the body is often cut off the silhouette by its own
   // depth shadow: small outlines (too small to be a user) within a few pixels
   // of the tracked user's outline are part of that user. Without a background
-  // the outlines near a user also include walls and furniture split off at
-  // depth edges, so there only outlines smaller than max_part_area count.
+  // (partOfUserWithoutBackground) the outlines near a user are also walls and
+  // furniture split off at depth edges, and the user's own head or arm cut off
+  // at a self-occlusion step.
+  const bool without_background = background_.method() == BackgroundMethod::None;
   const auto& outline = out.contours[static_cast<std::size_t>(user.contour)];
   const int gap = gapFor(out.foreground.cols);
   const cv::Rect reach(user.box.x - gap, user.box.y - gap, user.box.width + 2 * gap, user.box.height + 2 * gap);
@@ -328,7 +337,6 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, double
     const auto& part = out.contours[i];
     if (is_candidate_[i] || part.size() < 8) continue;
     if ((cv::boundingRect(part) & reach).empty()) continue;
-    if (max_part_area < kNoAreaLimit && cv::contourArea(part) >= max_part_area) continue;
     const std::size_t part_stride = std::max<std::size_t>(1, part.size() / 64);
     bool near = false;
     for (std::size_t a = 0; a < part.size() && !near; a += part_stride)
@@ -336,8 +344,57 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, double
         const cv::Point d = part[a] - outline[b];
         near = d.x * d.x + d.y * d.y <= gap * gap;
       }
+    if (near && without_background && !partOfUserWithoutBackground(user, label, part, out, depth, camera)) near = false;
     if (near) filler_.fill(labels_, part, label);
   }
+}
+
+bool Segmenter::partOfUserWithoutBackground(const UserInfo& user, std::uint8_t label, const std::vector<cv::Point>& part,
+                                            const UserSegment& out, const cv::Mat1w& depth,
+                                            const CameraIntrinsics& camera) {
+  // The user's own parts are smaller than the user, at about its depth (a
+  // head behind a turned shoulder, a hand reaching forward) and no higher
+  // than a person; a wall piece is behind it, a tall shelf higher.
+  if (cv::contourArea(part) >= user.pixels) return false;
+  const PersonShape body = person_test_.measure(labels_, label, user.box, depth, rays_, camera, out.floor);
+  constexpr std::uint8_t kPartLabel = 255;  // above every candidate's label (kMaxUsers)
+  filler_.fill(labels_, part, kPartLabel);
+  const PersonShape shape =
+      person_test_.measure(labels_, kPartLabel, cv::boundingRect(part), depth, rays_, camera, out.floor);
+  filler_.fill(labels_, part, 0);
+  const float behind = shape.median_depth - body.median_depth;
+  return behind >= -kPartMaxInFront && behind <= kPartMaxBehind && (!out.floor.found || shape.top <= kPersonMaxTop);
+}
+
+int Segmenter::joinStackedPieces(const UserSegment& out, int n) {
+  // A stride or an arm across the hips puts a depth edge through the body:
+  // legs standing on the floor but too short, and an upper body floating
+  // above it, each no person alone. One above the other, touching, at about
+  // the same depth, they are one user.
+  const int gap = gapFor(out.foreground.cols);
+  for (int a = 0; a < pieces_count_ && n < kMaxUsers; ++a) {
+    auto& legs = pieces_[static_cast<std::size_t>(a)];
+    if (legs.contour < 0) continue;
+    const cv::Rect legs_box = cv::boundingRect(out.contours[static_cast<std::size_t>(legs.contour)]);
+    for (int b = 0; b < pieces_count_; ++b) {
+      auto& upper = pieces_[static_cast<std::size_t>(b)];
+      if (b == a || upper.contour < 0) continue;
+      const cv::Rect upper_box = cv::boundingRect(out.contours[static_cast<std::size_t>(upper.contour)]);
+      if (!PersonTest::isPersonInTwoPieces(legs.shape, legs_box, upper.shape, upper_box, gap)) continue;
+      const auto label = static_cast<std::uint8_t>(n + 1);
+      filler_.fill(labels_, out.contours[static_cast<std::size_t>(legs.contour)], label);
+      filler_.fill(labels_, out.contours[static_cast<std::size_t>(upper.contour)], label);
+      is_candidate_[static_cast<std::size_t>(legs.contour)] = 1;
+      is_candidate_[static_cast<std::size_t>(upper.contour)] = 1;
+      candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = upper.contour, .on_floor = true};
+      overlap_[static_cast<std::size_t>(n)].fill(0);
+      sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
+      ++n;
+      legs.contour = upper.contour = -1;
+      break;
+    }
+  }
+  return n;
 }
 
 const UserInfo* Segmenter::chooseWithoutBackground(const std::vector<UserInfo>& users) const {
@@ -420,6 +477,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   const double min_area =
       static_cast<double>(w) * h / static_cast<double>(std::max(1, params_.segmentation.contours_factor));
   int n = 0;
+  pieces_count_ = 0;
   is_candidate_.assign(out.contours.size(), 0);
   labels_.create(h, w);
   fillMat(labels_, std::uint8_t{0});
@@ -435,6 +493,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
                                                      depth, rays_, camera, out.floor);
       if (!PersonTest::isPerson(shape)) {
         filler_.fill(labels_, contour, 0);
+        if (pieces_count_ < kMaxUsers) pieces_[static_cast<std::size_t>(pieces_count_++)] = {i, shape};
         continue;
       }
       on_floor = PersonTest::onFloor(shape);
@@ -445,6 +504,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
     ++n;
   }
+  if (background_.method() == BackgroundMethod::None) n = joinStackedPieces(out, n);
 
   // Only the union of the outlines' boxes can hold a user pixel.
   cv::Rect area;
@@ -512,7 +572,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   if (tracked) {
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;
-    attachParts(*tracked, out, background_.method() == BackgroundMethod::None ? min_area : kNoAreaLimit);
+    attachParts(*tracked, out, depth, camera);
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);

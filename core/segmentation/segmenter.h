@@ -78,8 +78,11 @@ class Segmenter {
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground, const cv::Mat1w& depth,
                    const CameraIntrinsics& camera);
   void assignIds(int candidates);
+  int joinStackedPieces(const UserSegment& out, int n);
   const UserInfo* chooseWithoutBackground(const std::vector<UserInfo>& users) const;
-  void attachParts(const UserInfo& user, const UserSegment& out, double max_part_area);
+  void attachParts(const UserInfo& user, const UserSegment& out, const cv::Mat1w& depth, const CameraIntrinsics& camera);
+  bool partOfUserWithoutBackground(const UserInfo& user, std::uint8_t label, const std::vector<cv::Point>& part,
+                                   const UserSegment& out, const cv::Mat1w& depth, const CameraIntrinsics& camera);
 
   Params params_;
   BackgroundModel background_;
@@ -105,6 +108,12 @@ class Segmenter {
   std::vector<char> is_candidate_;
   FloorFitter floor_fitter_;  // background none
   PersonTest person_test_;
+  struct Piece {  // background none: a component that is no person alone
+    int contour = -1;
+    PersonShape shape;
+  };
+  std::array<Piece, kMaxUsers> pieces_{};
+  int pieces_count_ = 0;
 };
 
 }  // namespace opensf
