@@ -17,6 +17,7 @@ constexpr float kFloorMinNormalY = 0.8f;   // |n.y|: the floor faces up within ~
 constexpr float kFloorMaxNormalX = 0.35f;  // |n.x|: and the camera is not rolled much
 constexpr int kFloorIterations = 200;
 constexpr int kFloorSamples = 3000;        // grid cells over the image
+constexpr std::size_t kScoreStride = 3;    // a plane is scored on every third sample
 
 // Person shape limits, metres.
 constexpr float kPersonMinTop = 0.9f;      // a crouching child, a deep squat
@@ -72,7 +73,8 @@ void FloorFitter::fit(const cv::Mat1w& depth, const RayTable& rays, int max_mm, 
     const int other = gy * gw + gx;
     return other != cell && has_reading_[static_cast<std::size_t>(other)] ? &grid_[static_cast<std::size_t>(other)] : nullptr;
   };
-  const int max_below = std::max(10, n / 100);
+  const int scored = (n + kScoreStride - 1) / kScoreStride;
+  const int max_below = std::max(3, scored / 100);
   int best_count = 0;
   Eigen::Vector3f best_normal{0, -1, 0};
   float best_d = 0;
@@ -95,8 +97,10 @@ void FloorFitter::fit(const cv::Mat1w& depth, const RayTable& rays, int max_mm, 
     }
     // The floor is the largest such plane with (almost) nothing under it: a
     // table top or a row of arms has the floor and the legs below.
+    // Scored on every kScoreStride-th sample (the refit below uses them all).
     int count = 0, below = 0;
-    for (const auto& p : points_) {
+    for (std::size_t i = 0; i < points_.size(); i += kScoreStride) {
+      const Eigen::Vector3f& p = points_[i];
       const float h = normal.dot(p) + d;
       count += std::abs(h) < kFloorInlier;
       below += h < -kFloorBelow;
@@ -107,7 +111,7 @@ void FloorFitter::fit(const cv::Mat1w& depth, const RayTable& rays, int max_mm, 
       best_d = d;
     }
   }
-  if (best_count < std::max(30, n / 40)) return;
+  if (best_count < std::max(10, scored / 40)) return;
   // Refine by least squares on the inliers; check it is floor-sized.
   Eigen::Vector3f mean = Eigen::Vector3f::Zero();
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = Eigen::Vector3f::Constant(-1e9f);
