@@ -237,10 +237,31 @@ void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment&
   const int edge_mm = static_cast<int>(std::lround(params_.segmentation.depth_edge * 1000.0));
   const FloorPlane& floor = out.floor;
   const int w = depth.cols, h = depth.rows;
-  for (int v = 0; v < h; ++v) {
+  // Per row, the nearest reading among each pixel and its left and right
+  // neighbours (no reading = never nearer): with the rows above and below, a
+  // pixel is on the far side of a step when the 3x3 minimum is more than
+  // edge_mm nearer than it. Signed 16-bit so the minimum vectorises on SSE2.
+  near3_.resize(static_cast<std::size_t>(3 * w));
+  const auto nearRow = [&](int v) {
+    std::int16_t* m = near3_.data() + static_cast<std::size_t>(v % 3) * static_cast<std::size_t>(w);
     const auto* d = depth.ptr<std::uint16_t>(v);
-    const auto* up = depth.ptr<std::uint16_t>(std::max(0, v - 1));
-    const auto* down = depth.ptr<std::uint16_t>(std::min(h - 1, v + 1));
+    const auto near = [](std::uint16_t z) { return static_cast<std::int16_t>(z == 0 || z > 32767 ? 32767 : z); };
+    for (int u = 0; u < w; ++u) m[u] = near(d[u]);
+    std::int16_t left = m[0];
+    for (int u = 0; u < w; ++u) {
+      const std::int16_t here = m[u], right = u + 1 < w ? m[u + 1] : here;
+      m[u] = std::min(std::min(left, here), right);
+      left = here;
+    }
+  };
+  nearRow(0);
+  if (h > 1) nearRow(1);
+  for (int v = 0; v < h; ++v) {
+    if (v + 1 < h && v >= 1) nearRow(v + 1);
+    const auto* d = depth.ptr<std::uint16_t>(v);
+    const std::int16_t* m_up = near3_.data() + static_cast<std::size_t>(std::max(0, v - 1) % 3) * static_cast<std::size_t>(w);
+    const std::int16_t* m_mid = near3_.data() + static_cast<std::size_t>(v % 3) * static_cast<std::size_t>(w);
+    const std::int16_t* m_down = near3_.data() + static_cast<std::size_t>(std::min(h - 1, v + 1) % 3) * static_cast<std::size_t>(w);
     auto* f = out.foreground.ptr<std::uint8_t>(v);
     for (int u = 0; u < w; ++u) {
       const int z_mm = d[u];
@@ -251,15 +272,11 @@ void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment&
                              floor.normal.z() * z + floor.d;
         fore = height > kFloorClearance;
       }
-          if (fore) {
-        // Only the far side of a step is cut (a ring one pixel wide around
-        // the nearer object), so a person keeps its outline; all eight
-        // neighbours, so no diagonal joins the two sides.
-        const int l = std::max(0, u - 1), r = std::min(w - 1, u + 1);
-        const auto closer = [&](int n) { return n != 0 && z_mm - n > edge_mm; };
-        for (int x = l; x <= r && fore; ++x) fore = !(closer(up[x]) || closer(d[x]) || closer(down[x]));
-      }
-      f[u] = fore ? 255 : 0;
+      // Only the far side of a step is cut (a ring one pixel wide around the
+      // nearer object), so a person keeps its outline; all eight neighbours,
+      // so no diagonal joins the two sides.
+      const int nearest = std::min(std::min(m_up[u], m_mid[u]), m_down[u]);
+      f[u] = fore && z_mm - nearest <= edge_mm ? 255 : 0;
     }
   }
 }

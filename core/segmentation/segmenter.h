@@ -107,6 +107,7 @@ class Segmenter {
   std::vector<std::uint16_t> scratch_;
   std::vector<char> is_candidate_;
   FloorFitter floor_fitter_;  // background none
+  std::vector<std::int16_t> near3_;  // background none: three rows of 1x3 nearest readings
   PersonTest person_test_;
   struct Piece {  // background none: a component that is no person alone
     int contour = -1;
