@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 
-#include <Eigen/Eigenvalues>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -19,14 +18,8 @@ constexpr float kMinPersonHeight = 0.4f;
 constexpr float kMaxPersonHeight = 2.6f;
 constexpr float kMaxPersonWidth = 2.5f;
 
-// Floor search (background none): inlier band and how much floor there must be.
-constexpr float kFloorInlier = 0.03f;     // RANSAC inlier distance
-constexpr float kFloorClearance = 0.06f;  // pixels this close above the floor are floor
-constexpr float kFloorMinExtent = 1.0f;   // in x and z: a person's arms are not a floor
-constexpr float kFloorMinNormalY = 0.8f;  // |n.y|: the floor faces up within ~37 degrees (camera pitch)
-constexpr float kFloorMaxNormalX = 0.35f; // |n.x|: and the camera is not rolled much
-constexpr int kFloorIterations = 150;
-constexpr int kFloorSamples = 3000;
+// Background none: pixels this close above the floor are floor.
+constexpr float kFloorClearance = 0.06f;
 
 // The first u in [u, end) with a non-zero value, end if none; eight at a
 // time across the empty parts of a row.
@@ -120,6 +113,12 @@ void clearRect(cv::Mat1b& m, cv::Rect rect) {
   fillMat(view, std::uint8_t{0});
 }
 
+// Background none: how far in front of (behind) the user's median depth a
+// part cut off it at a depth edge may be, metres; how high a part may reach.
+constexpr float kPartMaxInFront = 1.0f;
+constexpr float kPartMaxBehind = 0.35f;
+constexpr float kPersonMaxTop = 2.3f;
+
 // How near a shadow-cut part must be to the user's outline to belong to it.
 int gapFor(int width) { return std::max(4, width / 50); }
 
@@ -130,6 +129,7 @@ SegmenterState SegmenterState::clone() const {
   copy.background = background.clone();
   copy.user_map = user_map.clone();
   copy.next_id = next_id;
+  copy.user_id = user_id;
   return copy;
 }
 
@@ -145,6 +145,7 @@ void Segmenter::reset() {
   previous_map_.release();
   previous_dirty_ = {};
   next_id_ = 1;
+  previous_user_id_ = 0;
 }
 
 SegmenterState Segmenter::saveState() const {
@@ -152,6 +153,7 @@ SegmenterState Segmenter::saveState() const {
   state.background = background_.saveState();
   state.user_map = previous_map_.clone();
   state.next_id = next_id_;
+  state.user_id = previous_user_id_;
   return state;
 }
 
@@ -160,6 +162,7 @@ void Segmenter::restoreState(const SegmenterState& state) {
   state.user_map.copyTo(previous_map_);
   previous_dirty_ = cv::Rect(0, 0, previous_map_.cols, previous_map_.rows);  // anything may be set
   next_id_ = state.next_id;
+  previous_user_id_ = state.user_id;
 }
 
 void Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background,
@@ -268,88 +271,39 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
   }
 }
 
-void Segmenter::findFloor(const cv::Mat1w& depth, FloorPlane& floor) {
-  floor = {};
-  const int max_mm = static_cast<int>(params_.segmentation.max_depth * 1000.0);
-  const int step = std::max(1, static_cast<int>(std::sqrt(double(depth.rows) * depth.cols / kFloorSamples)));
-  samples_.clear();
-  for (int v = 0; v < depth.rows; v += step) {
-    const auto* d = depth.ptr<std::uint16_t>(v);
-    for (int u = 0; u < depth.cols; u += step) {
-      if (d[u] == 0 || d[u] >= max_mm) continue;
-      const float z = d[u] * 0.001f;
-      samples_.emplace_back(rays_.rx(u) * z, rays_.ry(v) * z, z);
-    }
-  }
-  const int n = static_cast<int>(samples_.size());
-  if (n < 50) return;
-  cv::RNG rng(0x0F5F);  // fixed seed: the same frame always gives the same floor
-  int best_count = 0;
-  Eigen::Vector3f best_normal{0, -1, 0};
-  float best_d = 0;
-  for (int it = 0; it < kFloorIterations; ++it) {
-    const auto& a = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
-    const auto& b = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
-    const auto& c = samples_[static_cast<std::size_t>(rng.uniform(0, n))];
-    Eigen::Vector3f normal = (b - a).cross(c - a);
-    const float len = normal.norm();
-    if (len < 1e-6f) continue;
-    normal /= len;
-    if (std::abs(normal.y()) < kFloorMinNormalY || std::abs(normal.x()) > kFloorMaxNormalX) continue;
-    const float d = -normal.dot(a);
-    int count = 0;
-    for (const auto& p : samples_) count += std::abs(normal.dot(p) + d) < kFloorInlier;
-    if (count > best_count) {
-      best_count = count;
-      best_normal = normal;
-      best_d = d;
-    }
-  }
-  if (best_count < std::max(30, n / 20)) return;
-  // Refine by least squares on the inliers; check it is floor-sized.
-  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = Eigen::Vector3f::Constant(-1e9f);
-  int count = 0;
-  for (const auto& p : samples_) {
-    if (std::abs(best_normal.dot(p) + best_d) >= kFloorInlier) continue;
-    mean += p;
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-    ++count;
-  }
-  mean /= static_cast<float>(count);
-  if (hi.x() - lo.x() < kFloorMinExtent || hi.z() - lo.z() < kFloorMinExtent) return;
-  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
-  for (const auto& p : samples_) {
-    if (std::abs(best_normal.dot(p) + best_d) >= kFloorInlier) continue;
-    const Eigen::Vector3f q = p - mean;
-    cov += q * q.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> solver(cov);
-  Eigen::Vector3f normal = solver.eigenvectors().col(0);  // smallest eigenvalue
-  if (std::abs(normal.y()) < kFloorMinNormalY || std::abs(normal.x()) > kFloorMaxNormalX) normal = best_normal;
-  float d = -normal.dot(mean);
-  if (d < 0) {  // the camera (origin) is on the positive side: "above the floor" > 0
-    normal = -normal;
-    d = -d;
-  }
-  floor.found = true;
-  floor.normal = normal;
-  floor.d = d;
-}
-
 void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out) {
-  findFloor(depth, out.floor);
   const int max_mm = static_cast<int>(params_.segmentation.max_depth * 1000.0);
-  // Depth discontinuities split touching objects: a step larger than the
-  // subtraction threshold between neighbours is an object border.
-  const int edge_mm = static_cast<int>(std::lround(params_.segmentation.threshold * 1000.0));
+  floor_fitter_.fit(depth, rays_, max_mm, out.floor);
+  // Depth discontinuities split objects that overlap in the image: a step
+  // larger than segmentation.depth_edge between neighbours is an object border.
+  const int edge_mm = static_cast<int>(std::lround(params_.segmentation.depth_edge * 1000.0));
   const FloorPlane& floor = out.floor;
   const int w = depth.cols, h = depth.rows;
-  for (int v = 0; v < h; ++v) {
+  // Per row, the nearest reading among each pixel and its left and right
+  // neighbours (no reading = never nearer): with the rows above and below, a
+  // pixel is on the far side of a step when the 3x3 minimum is more than
+  // edge_mm nearer than it. Signed 16-bit so the minimum vectorises on SSE2.
+  near3_.resize(static_cast<std::size_t>(3 * w));
+  const auto nearRow = [&](int v) {
+    std::int16_t* m = near3_.data() + static_cast<std::size_t>(v % 3) * static_cast<std::size_t>(w);
     const auto* d = depth.ptr<std::uint16_t>(v);
-    const auto* up = depth.ptr<std::uint16_t>(std::max(0, v - 1));
-    const auto* down = depth.ptr<std::uint16_t>(std::min(h - 1, v + 1));
+    const auto near = [](std::uint16_t z) { return static_cast<std::int16_t>(z == 0 || z > 32767 ? 32767 : z); };
+    for (int u = 0; u < w; ++u) m[u] = near(d[u]);
+    std::int16_t left = m[0];
+    for (int u = 0; u < w; ++u) {
+      const std::int16_t here = m[u], right = u + 1 < w ? m[u + 1] : here;
+      m[u] = std::min(std::min(left, here), right);
+      left = here;
+    }
+  };
+  nearRow(0);
+  if (h > 1) nearRow(1);
+  for (int v = 0; v < h; ++v) {
+    if (v + 1 < h && v >= 1) nearRow(v + 1);
+    const auto* d = depth.ptr<std::uint16_t>(v);
+    const std::int16_t* m_up = near3_.data() + static_cast<std::size_t>(std::max(0, v - 1) % 3) * static_cast<std::size_t>(w);
+    const std::int16_t* m_mid = near3_.data() + static_cast<std::size_t>(v % 3) * static_cast<std::size_t>(w);
+    const std::int16_t* m_down = near3_.data() + static_cast<std::size_t>(std::min(h - 1, v + 1) % 3) * static_cast<std::size_t>(w);
     auto* f = out.foreground.ptr<std::uint8_t>(v);
     for (int u = 0; u < w; ++u) {
       const int z_mm = d[u];
@@ -360,12 +314,11 @@ void Segmenter::foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment&
                              floor.normal.z() * z + floor.d;
         fore = height > kFloorClearance;
       }
-      if (fore) {
-        const int left = u > 0 ? d[u - 1] : 0, right = u + 1 < w ? d[u + 1] : 0;
-        const auto step = [&](int n) { return n != 0 && std::abs(n - z_mm) > edge_mm; };
-        fore = !(step(left) || step(right) || step(up[u]) || step(down[u]));
-      }
-      f[u] = fore ? 255 : 0;
+      // Only the far side of a step is cut (a ring one pixel wide around the
+      // nearer object), so a person keeps its outline; all eight neighbours,
+      // so no diagonal joins the two sides.
+      const int nearest = std::min(std::min(m_up[u], m_mid[u]), m_down[u]);
+      f[u] = fore && z_mm - nearest <= edge_mm ? 255 : 0;
     }
   }
 }
@@ -423,10 +376,15 @@ void Segmenter::assignIds(int n) {
   }
 }
 
-void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
+void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, const cv::Mat1w& depth,
+                            const CameraIntrinsics& camera) {
   // A hand in front of the body is often cut off the silhouette by its own
   // depth shadow: small outlines (too small to be a user) within a few pixels
-  // of the tracked user's outline are part of that user.
+  // of the tracked user's outline are part of that user. Without a background
+  // (partOfUserWithoutBackground) the outlines near a user are also walls and
+  // furniture split off at depth edges, and the user's own head or arm cut off
+  // at a self-occlusion step.
+  const bool without_background = background_.method() == BackgroundMethod::None;
   const auto& outline = out.contours[static_cast<std::size_t>(user.contour)];
   const int gap = gapFor(out.foreground.cols);
   const cv::Rect reach(user.box.x - gap, user.box.y - gap, user.box.width + 2 * gap, user.box.height + 2 * gap);
@@ -445,8 +403,70 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out) {
         const cv::Point d = part[a] - outline[b];
         near = d.x * d.x + d.y * d.y <= gap * gap;
       }
+    if (near && without_background && !partOfUserWithoutBackground(user, label, part, out, depth, camera)) near = false;
     if (near) filler_.fill(labels_, part, label);
   }
+}
+
+bool Segmenter::partOfUserWithoutBackground(const UserInfo& user, std::uint8_t label, const std::vector<cv::Point>& part,
+                                            const UserSegment& out, const cv::Mat1w& depth,
+                                            const CameraIntrinsics& camera) {
+  // The user's own parts are smaller than the user, at about its depth (a
+  // head behind a turned shoulder, a hand reaching forward) and no higher
+  // than a person; a wall piece is behind it, a tall shelf higher.
+  if (cv::contourArea(part) >= user.pixels) return false;
+  const PersonShape body = person_test_.measure(labels_, label, user.box, depth, rays_, camera, out.floor);
+  constexpr std::uint8_t kPartLabel = 255;  // above every candidate's label (kMaxUsers)
+  filler_.fill(labels_, part, kPartLabel);
+  const PersonShape shape =
+      person_test_.measure(labels_, kPartLabel, cv::boundingRect(part), depth, rays_, camera, out.floor);
+  filler_.fill(labels_, part, 0);
+  const float behind = shape.median_depth - body.median_depth;
+  return behind >= -kPartMaxInFront && behind <= kPartMaxBehind && (!out.floor.found || shape.top <= kPersonMaxTop);
+}
+
+int Segmenter::joinStackedPieces(const UserSegment& out, int n) {
+  // A stride or an arm across the hips puts a depth edge through the body:
+  // legs standing on the floor but too short, and an upper body floating
+  // above it, each no person alone. One above the other, touching, at about
+  // the same depth, they are one user.
+  const int gap = gapFor(out.foreground.cols);
+  for (int a = 0; a < pieces_count_ && n < kMaxUsers; ++a) {
+    auto& legs = pieces_[static_cast<std::size_t>(a)];
+    if (legs.contour < 0) continue;
+    const cv::Rect legs_box = cv::boundingRect(out.contours[static_cast<std::size_t>(legs.contour)]);
+    for (int b = 0; b < pieces_count_; ++b) {
+      auto& upper = pieces_[static_cast<std::size_t>(b)];
+      if (b == a || upper.contour < 0) continue;
+      const cv::Rect upper_box = cv::boundingRect(out.contours[static_cast<std::size_t>(upper.contour)]);
+      if (!PersonTest::isPersonInTwoPieces(legs.shape, legs_box, upper.shape, upper_box, gap)) continue;
+      const auto label = static_cast<std::uint8_t>(n + 1);
+      filler_.fill(labels_, out.contours[static_cast<std::size_t>(legs.contour)], label);
+      filler_.fill(labels_, out.contours[static_cast<std::size_t>(upper.contour)], label);
+      is_candidate_[static_cast<std::size_t>(legs.contour)] = 1;
+      is_candidate_[static_cast<std::size_t>(upper.contour)] = 1;
+      candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = upper.contour, .on_floor = true};
+      overlap_[static_cast<std::size_t>(n)].fill(0);
+      sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
+      ++n;
+      legs.contour = upper.contour = -1;
+      break;
+    }
+  }
+  return n;
+}
+
+const UserInfo* Segmenter::chooseWithoutBackground(const std::vector<UserInfo>& users) const {
+  // Without a background, a chair or a shelf can pass for a person seated or
+  // cut off by the image's bottom: one standing on the floor comes first, the
+  // largest of them. The user tracked last frame stays while nobody ranks
+  // above it (a person squatting or bending keeps the track).
+  const UserInfo* best = nullptr;
+  for (const auto& info : users)  // largest first
+    if (!best || (info.on_floor && !best->on_floor)) best = &info;
+  for (const auto& info : users)
+    if (info.id == previous_user_id_ && (info.on_floor || !best->on_floor)) return &info;
+  return best;
 }
 
 void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, UserSegment& out) {
@@ -515,6 +535,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   const double min_area =
       static_cast<double>(w) * h / static_cast<double>(std::max(1, params_.segmentation.contours_factor));
   int n = 0;
+  pieces_count_ = 0;
   is_candidate_.assign(out.contours.size(), 0);
   // Labels are only ever filled inside the foreground's box (the contours
   // lie in it), so clearing the last frame's box leaves the frame zero.
@@ -528,12 +549,26 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
     if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera)) continue;
     filler_.fill(labels_, contour, static_cast<std::uint8_t>(n + 1));
+    bool on_floor = false;
+    if (background_.method() == BackgroundMethod::None && out.floor.found) {
+      // Without a background, walls, furniture and floor remnants are components
+      // too: only a person's shape above the floor makes a user.
+      const PersonShape shape = person_test_.measure(labels_, static_cast<std::uint8_t>(n + 1), cv::boundingRect(contour),
+                                                     depth, rays_, camera, out.floor);
+      if (!PersonTest::isPerson(shape)) {
+        filler_.fill(labels_, contour, 0);
+        if (pieces_count_ < kMaxUsers) pieces_[static_cast<std::size_t>(pieces_count_++)] = {i, shape};
+        continue;
+      }
+      on_floor = PersonTest::onFloor(shape);
+    }
     is_candidate_[static_cast<std::size_t>(i)] = 1;
-    candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i};
+    candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i, .on_floor = on_floor};
     overlap_[static_cast<std::size_t>(n)].fill(0);
     sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
     ++n;
   }
+  if (background_.method() == BackgroundMethod::None) n = joinStackedPieces(out, n);
 
   // Only the union of the outlines' boxes can hold a user pixel.
   cv::Rect area;
@@ -590,7 +625,9 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   std::sort(out.users.begin(), out.users.end(),
             [](const UserInfo& a, const UserInfo& b) { return a.pixels != b.pixels ? a.pixels > b.pixels : a.id < b.id; });
   const UserInfo* tracked = nullptr;
-  if (params_.segmentation.user == 0) {
+  if (params_.segmentation.user == 0 && background_.method() == BackgroundMethod::None) {
+    tracked = chooseWithoutBackground(out.users);
+  } else if (params_.segmentation.user == 0) {
     if (!out.users.empty()) tracked = &out.users.front();
   } else {
     for (const auto& info : out.users)
@@ -599,7 +636,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   if (tracked) {
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;
-    attachParts(*tracked, out);
+    attachParts(*tracked, out, depth, camera);
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
@@ -649,6 +686,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     out.user_map(area).copyTo(into);
   }
   previous_dirty_ = area;
+  previous_user_id_ = out.user_id;
   if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
 }
 
