@@ -72,7 +72,7 @@ class Segmenter {
 
  private:
   void thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
-  void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);
+  void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);  // segmenter_without_background.cpp
   void erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst);
   void binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst);
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground, const cv::Mat1w& depth,
@@ -83,6 +83,8 @@ class Segmenter {
   void attachParts(const UserInfo& user, const UserSegment& out, const cv::Mat1w& depth, const CameraIntrinsics& camera);
   bool partOfUserWithoutBackground(const UserInfo& user, std::uint8_t label, const std::vector<cv::Point>& part,
                                    const UserSegment& out, const cv::Mat1w& depth, const CameraIntrinsics& camera);
+  // How near a shadow-cut part must be to the user's outline to belong to it (pixels).
+  static int gapFor(int width);
 
   Params params_;
   BackgroundModel background_;
