@@ -21,7 +21,6 @@ constexpr std::size_t kScoreStride = 3;    // a plane is scored on every third s
 
 // Person shape limits, metres.
 constexpr float kPersonMinTop = 0.9f;      // a crouching child, a deep squat
-constexpr float kPersonMaxTop = 2.3f;      // nobody is taller
 constexpr float kPersonMaxBottom = 0.3f;   // standing or sitting on the floor (its feet)
 constexpr float kPersonMaxWidth = 2.2f;    // arms spread
 constexpr float kPersonMaxDepth = 1.3f;    // arms reaching forward; a grazing wall is deeper
@@ -189,7 +188,7 @@ bool PersonTest::isPersonInTwoPieces(const PersonShape& legs, cv::Rect legs_box,
 }
 
 bool PersonTest::isPerson(const PersonShape& s) {
-  return s.top >= kPersonMinTop && s.top <= kPersonMaxTop && s.width <= kPersonMaxWidth &&
+  return s.top >= kPersonMinTop && s.top <= PersonTest::kMaxTop && s.width <= kPersonMaxWidth &&
          s.depth_extent <= kPersonMaxDepth && (s.bottom <= kPersonMaxBottom || s.cut_at_bottom);
 }
 

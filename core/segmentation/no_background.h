@@ -53,6 +53,9 @@ struct PersonShape {
 
 class PersonTest {
  public:
+  // Nobody reaches higher above the floor (metres): also the bound for a
+  // part attached to a user.
+  static constexpr float kMaxTop = 2.3f;
   // The shape of the pixels of `labels` equal to `label` inside `box`.
   PersonShape measure(const cv::Mat1b& labels, std::uint8_t label, cv::Rect box, const cv::Mat1w& depth,
                       const RayTable& rays, const CameraIntrinsics& camera, const FloorPlane& floor);

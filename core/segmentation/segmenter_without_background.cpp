@@ -15,10 +15,9 @@ namespace {
 constexpr float kFloorClearance = 0.06f;
 
 // Background none: how far in front of (behind) the user's median depth a
-// part cut off it at a depth edge may be, metres; how high a part may reach.
+// part cut off it at a depth edge may be, metres (how high: PersonTest::kMaxTop).
 constexpr float kPartMaxInFront = 1.0f;
 constexpr float kPartMaxBehind = 0.35f;
-constexpr float kPersonMaxTop = 2.3f;
 
 }  // namespace
 
@@ -88,7 +87,7 @@ bool Segmenter::partOfUserWithoutBackground(const UserInfo& user, std::uint8_t l
       person_test_.measure(labels_, kPartLabel, cv::boundingRect(part), depth, rays_, camera, out.floor);
   filler_.fill(labels_, part, 0);
   const float behind = shape.median_depth - body.median_depth;
-  return behind >= -kPartMaxInFront && behind <= kPartMaxBehind && (!out.floor.found || shape.top <= kPersonMaxTop);
+  return behind >= -kPartMaxInFront && behind <= kPartMaxBehind && (!out.floor.found || shape.top <= PersonTest::kMaxTop);
 }
 
 int Segmenter::joinStackedPieces(const UserSegment& out, int n) {
