@@ -405,14 +405,15 @@ const JointTruth* truthOf(const FrameResult& r, const char* name) {
 }
 
 TEST(SkeletonFitting, APersonWhoLeavesAndComesBackIsPickedUpAgain) {
-  // Stands with arms out, walks out of view to the left, comes back.
+  // Stands with arms out, walks out of view to the left (yaw -90 faces -x),
+  // comes back facing the way it walks.
   MotionClip clip = parseMotionClip(
       R"({"name": "test_leave", "fps": 30, "keys": [
         {"dt": 0.0, "pose": {"x": 0.0, "z": 2.6, "right_shoulder_abduct": 60, "left_shoulder_abduct": 60}},
         {"dt": 1.0, "pose": {}},
-        {"dt": 0.5, "pose": {"yaw": 90}},
-        {"dt": 3.0, "pose": {"x": -3.5}, "gait": "walk"},
         {"dt": 0.5, "pose": {"yaw": -90}},
+        {"dt": 3.0, "pose": {"x": -3.5}, "gait": "walk"},
+        {"dt": 0.5, "pose": {"yaw": 90}},
         {"dt": 3.0, "pose": {"x": 0.0}, "gait": "walk"},
         {"dt": 0.7, "pose": {"yaw": 0}},
         {"dt": 1.5, "pose": {}}]})",
@@ -428,10 +429,11 @@ TEST(SkeletonFitting, APersonWhoLeavesAndComesBackIsPickedUpAgain) {
   }
   EXPECT_TRUE(lost) << "the person never left the view";
   ASSERT_TRUE(r.skeleton.fitted);
-  EXPECT_EQ(r.skeleton.find("head")->state, JointState::Tracked);
-  EXPECT_LT((r.skeleton.find("head")->position - truthOf(r, "head")->position).norm(), 0.10f);
-  // Known bug, not asserted: after this re-entry the hands come out swapped
-  // (each about 1.4 m off). See docs/fitting.md.
+  for (const char* name : {"head", "left_hand", "right_hand"}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(r.skeleton.find(name)->state, JointState::Tracked);
+    EXPECT_LT((r.skeleton.find(name)->position - truthOf(r, name)->position).norm(), 0.10f);
+  }
 }
 
 TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
