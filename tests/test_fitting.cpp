@@ -551,5 +551,21 @@ TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
   }
 }
 
+// The full body on a person standing still (measured 5.5 cm; 10.5 before
+// foot labels gave way across the body, the right foot never tracked).
+TEST(SkeletonFitting, FullBodyStandingStillHasBothFeet) {
+  ParamSet params;
+  params.fitting.skeleton = "full";
+  const EvalSummary e = scoreClip("still", params);
+  EXPECT_LT(100 * e.overall.meanError(), 6.5);
+  EXPECT_GE(e.first_full_skeleton, 0);
+  for (const auto& joint : e.joints)
+    if (joint.name == "left_foot" || joint.name == "right_foot") {
+      SCOPED_TRACE(joint.name);
+      EXPECT_GT(joint.detected, joint.visible / 2);
+      EXPECT_LT(100 * joint.meanError(), 10.0);
+    }
+}
+
 }  // namespace
 }  // namespace opensf

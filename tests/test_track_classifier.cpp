@@ -302,6 +302,30 @@ TEST(HandLabels, AHandLabelOnAFootIsDropped) {
   EXPECT_EQ(roleOf(hands({head, track(1, {0.17f, 0.35f, 0}, 30, 1.2f)}, before), 1), Role::LeftHand);
 }
 
+// A foot label given walking in side-on can sit on the other foot once the
+// person faces the camera (synthetic:still, full body: the left foot's label
+// on the right foot, the right foot unlabelled, the pelvis 12 cm sideways).
+// It gives way to a free foot clearly on its side; feet close together, or
+// no free foot waiting, keep their labels; without a head to tell the sides
+// by, nothing changes.
+TEST(FootLabels, AFootLabelAcrossTheBodyGivesWayToTheFootOnItsSide) {
+  const Track head = track(9, {0, -0.7f, 0}), right_foot = track(1, {-0.13f, 0.9f, 0}, 30, 1.0f);
+  const Track left_foot = track(2, {0.13f, 0.9f, 0}, 30, 1.0f);
+  const auto feet = [](const std::vector<Track>& tracks, TrackLabels labels) {
+    return classify(classifier(), "full", tracks, torsoOnly(), std::move(labels)).labels;
+  };
+  const TrackLabels before = {{9, Role::Head}, {1, Role::LeftFoot}};
+  const TrackLabels after = feet({head, right_foot, left_foot}, before);
+  EXPECT_EQ(roleOf(after, 2), Role::LeftFoot);
+  EXPECT_EQ(roleOf(after, 1), Role::RightFoot);
+
+  EXPECT_EQ(roleOf(feet({head, right_foot}, before), 1), Role::LeftFoot);  // no free foot waits
+  const Track near_midline = track(1, {-0.03f, 0.9f, 0}, 30, 1.0f);
+  EXPECT_EQ(roleOf(feet({head, near_midline, left_foot}, before), 1), Role::LeftFoot);
+  const TrackLabels no_head = {{1, Role::LeftFoot}};
+  EXPECT_EQ(roleOf(feet({right_foot, left_foot}, no_head), 1), Role::LeftFoot);
+}
+
 // By geometry the head is the track nearest the torso in XZ among those well
 // above it: a bump just above the torso (a shoulder, an elbow) that is nearer
 // in XZ does not take the head (with search_radius 0.35 such a track lived

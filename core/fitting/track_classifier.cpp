@@ -40,6 +40,9 @@ constexpr double kClearlyFarther = 0.25;
 // A hand label's track this far below the hands' height limit (metres,
 // reference size) is on a foot.
 constexpr double kClearlyBelow = 0.2;
+// A foot this far across the body (metres, reference size) is on the wrong
+// side: feet stand nearer the midline than hands hang.
+constexpr double kFootClearlyAcross = 0.06;
 
 bool isLeft(FeatureRole r) { return r == FeatureRole::LeftHand || r == FeatureRole::LeftFoot; }
 
@@ -232,6 +235,30 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (better_waits) std::erase_if(labels, [&](const auto& l) { return l.second == role; });
   }
 
+  const auto footCandidate = [&](FeatureRole role, const Track& t, Verdicts& v) {
+    return free(t, role, v) &&
+           !v.fails(t, role, t.age < c.foot_min_lifetime, VerdictReason::TooYoung, t.age, c.foot_min_lifetime) &&
+           !v.fails(t, role, t.relative.y() < c.foot_torso_height_tolerance, VerdictReason::NotBelowTorso,
+                    t.relative.y(), c.foot_torso_height_tolerance) &&
+           !wrongSide(role, t, v);
+  };
+  // A foot label given walking in side-on (told by depth) or while the legs
+  // crossed can sit on the other foot once the person faces the camera, and
+  // stays: the left foot's label on the right foot, no right foot at all and
+  // the pelvis pulled 12 cm sideways (synthetic:still, full body). It gives
+  // way, as a hand's across the body does, to a free foot clearly on its
+  // side. Only with a head to tell the sides by: the lower body's own yaw
+  // is no such guide (measured: lower body on synthetic:demo 14.9 -> 21.8 cm).
+  const double foot_across = kFootClearlyAcross * size;
+  for (FeatureRole role : {FeatureRole::LeftFoot, FeatureRole::RightFoot}) {
+    const Track* held = trackOf(labels, tracks, role);
+    if (!head || !held || held->state != TrackState::Measured || sideOf(role, *held) >= -foot_across) continue;
+    const bool better_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
+      return footCandidate(role, t, silent) && sideOf(role, t) > foot_across;
+    });
+    if (better_waits) std::erase_if(labels, [&](const auto& l) { return l.second == role; });
+  }
+
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     if (!wants(role)) continue;
     if (head_role && !head) {  // hands wait for the head
@@ -252,12 +279,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (!wants(role)) continue;
     const Track* best = nullptr;
     for (const auto& t : tracks) {
-      if (!free(t, role, why)) continue;
-      if (why.fails(t, role, t.age < c.foot_min_lifetime, VerdictReason::TooYoung, t.age, c.foot_min_lifetime)) continue;
-      if (why.fails(t, role, t.relative.y() < c.foot_torso_height_tolerance, VerdictReason::NotBelowTorso,
-                    t.relative.y(), c.foot_torso_height_tolerance))
-        continue;  // beneath the torso
-      if (wrongSide(role, t, why)) continue;
+      if (!footCandidate(role, t, why)) continue;  // free, old enough, beneath the torso, on its side
       why.qualified(t, role, VerdictRanking::Lowest, t.relative.y(), c.foot_torso_height_tolerance);
       if (!best || t.relative.y() > best->relative.y()) best = &t;
     }
