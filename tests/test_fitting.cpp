@@ -436,6 +436,39 @@ TEST(SkeletonFitting, APersonWhoLeavesAndComesBackIsPickedUpAgain) {
   }
 }
 
+// A full turn on the spot, arms a little out, by people taller than the
+// model's reference (1.75 m). The labels go with the hands while the back is
+// to the camera, so facing it again they are the wrong way round, and the fit
+// stayed side-on with the hands swapped (each about 90 cm off at the end)
+// until the pose facing the camera with the labels exchanged was also tried.
+TEST(SkeletonFitting, AfterTurningRoundTheHandsAreOnTheirOwnSides) {
+  for (const double height : {1.80, 1.90}) {
+    SCOPED_TRACE(height);
+    MotionClip clip = parseMotionClip(
+        R"({"name": "test_turn_round", "fps": 30, "keys": [
+          {"dt": 0.0, "pose": {"x": 0.0, "z": 2.7, "right_shoulder_abduct": 25, "left_shoulder_abduct": 25}},
+          {"dt": 1.0, "pose": {}},
+          {"dt": 1.2, "pose": {"yaw": 90}},
+          {"dt": 1.2, "pose": {"yaw": 180}},
+          {"dt": 1.2, "pose": {"yaw": 270}},
+          {"dt": 1.2, "pose": {"yaw": 360}},
+          {"dt": 1.5, "pose": {}}]})",
+        "test");
+    SyntheticParams person;
+    person.height = height;
+    SyntheticSource source(std::move(clip), person, "synthetic:test_turn_round");
+    Pipeline pipeline(ParamSet{}, source.info().intrinsics);
+    Frame frame;
+    FrameResult r;
+    while (source.read(frame)) pipeline.process(frame, r);
+    ASSERT_TRUE(r.skeleton.fitted);
+    for (const char* name : {"head", "left_hand", "right_hand"}) {
+      SCOPED_TRACE(name);
+      EXPECT_LT((r.skeleton.find(name)->position - truthOf(r, name)->position).norm(), 0.10f);
+    }
+  }
+}
+
 TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
   ParamSet params;
   params.synthetic.second_person = true;

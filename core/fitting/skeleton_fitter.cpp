@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "core/util/error.h"
 
@@ -61,6 +62,39 @@ bool surfaceUnder(const FitInput& in, const Eigen::Vector3d& joint, double half_
   std::nth_element(window.begin(), window.begin() + k, window.begin() + n);
   surface = in.camera.backProject(px.x(), px.y(), window[k] * 0.001f);
   return true;
+}
+
+// How far the user's feet reach toward the camera in front of the shins
+// (metres; camera y taken as the vertical): facing the camera the toes do
+// (synthetic clips: 6 cm at 1.75 m, 10 cm at 1.90 m, but only 2 cm at
+// 1.60 m); side-on or from behind 2-4 cm. NaN when
+// the feet are not in view. The buffers are scratch.
+double toeReach(const std::vector<Eigen::Vector3f>& points, std::vector<float>& shins, std::vector<float>& feet) {
+  if (points.size() < 200) return std::numeric_limits<double>::quiet_NaN();
+  shins.clear();
+  for (const auto& p : points) shins.push_back(p.y());
+  // The floor under the feet: a high quantile of the heights, so a stray
+  // reading below the feet does not set it.
+  const std::size_t k = shins.size() - 1 - shins.size() / 200;
+  std::nth_element(shins.begin(), shins.begin() + k, shins.end());
+  const float lowest = shins[k];
+  shins.clear();
+  feet.clear();
+  for (const auto& p : points) {
+    const float above = lowest - p.y();
+    if (above < 0.06f) feet.push_back(p.z());
+    else if (above > 0.25f && above < 0.45f) shins.push_back(p.z());
+  }
+  if (feet.size() < 30 || shins.size() < 30) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(shins.begin(), shins.begin() + shins.size() / 2, shins.end());
+  std::nth_element(feet.begin(), feet.begin() + feet.size() / 10, feet.end());
+  return shins[shins.size() / 2] - feet[feet.size() / 10];
+}
+
+FeatureRole otherHand(FeatureRole role) {
+  if (role == FeatureRole::LeftHand) return FeatureRole::RightHand;
+  if (role == FeatureRole::RightHand) return FeatureRole::LeftHand;
+  return role;
 }
 
 float confidenceFromDistance(double d) { return static_cast<float>(std::clamp(1.0 - d / 0.2, 0.5, 1.0)); }
@@ -249,6 +283,16 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   problem.optimise_size = params_.fitting.ccd_minimize_size && model_->optimise_size;
   PoseVector pose = state_.pose;
   const int rounds = first ? std::max(params_.fitting.ccd_max_iter, kFirstFrameRounds) : params_.fitting.ccd_max_iter;
+  minimise(in, pose, rounds, out);
+  tryFacingTheCameraWithHandsSwapped(in, pose, out);
+  state_.pose = pose;
+  kin.forward(pose, posed_);
+  report(in, posed_, out);
+}
+
+void SkeletonFitter::minimise(const FitInput& in, PoseVector& pose, int rounds, SkeletonResult& out) {
+  const SkeletonKinematics& kin = *kinematics_;
+  PoseProblem& problem = *problem_;
   const bool lm = params_.fitting.minimizer == "lm";
   for (int round = 0; round < rounds; ++round) {
     kin.forward(pose, posed_);
@@ -273,9 +317,66 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     out.energy = static_cast<float>(r.energy);
     if (before - r.energy <= params_.fitting.ccd_change_thresh * before) break;
   }
-  state_.pose = pose;
-  kin.forward(pose, posed_);
-  report(in, posed_, out);
+}
+
+double SkeletonFitter::dataEnergy(const FitInput& in, const PoseVector& pose) {
+  PoseProblem& problem = *problem_;
+  kinematics_->forward(pose, posed_);
+  computeTargets(in, posed_, pose[kinematics_->sizeIndex()]);
+  const double angle = problem.angle_pull, size = problem.size_pull, heading = problem.heading_weight;
+  problem.angle_pull = problem.size_pull = problem.heading_weight = 0;
+  const double e = problem.energy(pose);
+  problem.angle_pull = angle;
+  problem.size_pull = size;
+  problem.heading_weight = heading;
+  return e;
+}
+
+void SkeletonFitter::rebuildHandPaths(const FitInput& in) {
+  for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
+    const Track* track = labelledTrack(in.tracks, role);
+    nearest_.buildPath(pathSlot(role), in.features, track ? track->feature : -1, in.geodesic);
+  }
+}
+
+// A person who turned round (or came back in) ends facing the camera with
+// the hand labels the wrong way round: each label went with its hand while
+// the back was to the camera. The fit then stays turned side-on, one arm
+// forward and one back, which explains the swapped hands as well, and no
+// local step leads out (synthetic:demo at 1.70 m: hands 52 cm off for the
+// last 300 frames). So while the fit is turned, standing, and the toes
+// reach toward the camera, the pose is also fitted facing the camera with the
+// hand labels exchanged, and the one with clearly less energy stays. The toes
+// are what tells front from back here: a back view is a front view mirrored
+// with the labels swapped, the same in depth but for the feet (without that
+// check, synthetic:turn 8.1 -> 14 cm). Where the toe cue is weak (the
+// synthetic person at 1.60 m) nothing is tried.
+void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
+  if (yaw_dof_ < 0 || std::abs(pose[yaw_dof_]) < kTurnedYaw || state_.walk.norm() > kWalkingSpeed) return;
+  const Track* left = labelledTrack(in.tracks, FeatureRole::LeftHand);
+  const Track* right = labelledTrack(in.tracks, FeatureRole::RightHand);
+  if (!left || !right || left->state != TrackState::Measured || right->state != TrackState::Measured) return;
+  if (!(toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera)) return;
+
+  kept_targets_ = problem_->targets;  // assigning reuses the members' storage
+  kept_evidence_ = evidence_;
+  const double kept_energy = dataEnergy(in, pose);
+  const float kept_out_energy = out.energy;
+  for (auto& label : state_.labels) label.second = otherHand(label.second);
+  rebuildHandPaths(in);
+  PoseVector facing_camera = pose;
+  facing_camera[yaw_dof_] = 0;
+  minimise(in, facing_camera, std::max(params_.fitting.ccd_max_iter, kSwappedHandsRounds), out);
+  if (dataEnergy(in, facing_camera) < kClearlyLowerEnergy * kept_energy) {
+    pose = facing_camera;  // the targets are this pose's (dataEnergy found them)
+    for (TrackVerdict& v : out.verdicts) v.role = otherHand(v.role);
+    return;
+  }
+  for (auto& label : state_.labels) label.second = otherHand(label.second);
+  rebuildHandPaths(in);
+  problem_->targets = kept_targets_;
+  evidence_ = kept_evidence_;
+  out.energy = kept_out_energy;
 }
 
 void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out) {

@@ -62,6 +62,14 @@ class SkeletonFitter {
   // Walking faster than this (metres per frame, 0.36 m/s at 30 fps) turns
   // the torso toward the direction of travel (fitting.heading_from_walk).
   static constexpr double kWalkingSpeed = 0.012;
+  // The other hypothesis (facing the camera, hand labels exchanged) is tried
+  // when the fit is turned at least this far (degrees) and the toes reach
+  // this far toward the camera (metres); it stays when its energy is below
+  // this share of the fit's; it gets at least this many rounds.
+  static constexpr double kTurnedYaw = 20;
+  static constexpr double kToesTowardCamera = 0.055;
+  static constexpr double kClearlyLowerEnergy = 0.8;
+  static constexpr int kSwappedHandsRounds = 3;
 
   SkeletonFitter() { setParams({}); }
   explicit SkeletonFitter(const Params& params) { setParams(params); }
@@ -78,6 +86,10 @@ class SkeletonFitter {
  private:
   enum class Evidence { None, Extrapolated, Measured };
   void computeTargets(const FitInput& in, const PosedJoints& posed, double size);
+  void minimise(const FitInput& in, PoseVector& pose, int rounds, SkeletonResult& out);
+  double dataEnergy(const FitInput& in, const PoseVector& pose);
+  void rebuildHandPaths(const FitInput& in);
+  void tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
   const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;
   int pathSlot(FeatureRole role) const { return static_cast<int>(role); }
@@ -95,6 +107,9 @@ class SkeletonFitter {
   NearestBodyPoints nearest_;
   std::vector<Evidence> evidence_;  // per joint, this round
   PosedJoints posed_;
+  std::vector<float> shin_depths_, foot_depths_;  // toeReach's scratch
+  std::vector<JointTarget> kept_targets_;          // the other hypothesis' scratch
+  std::vector<Evidence> kept_evidence_;
   FitterState state_;
 };
 
