@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/core/hal/intrin.hpp>
+
 #include "core/util/mat_fill.h"
 
 namespace opensf {
@@ -224,6 +226,44 @@ void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
 
 // Relaxes the edges of node i (distance di); `push` enqueues an improved node.
 // N (4 or 8) is a constant so the neighbour loop unrolls with the offsets in registers.
+#if CV_SIMD128
+// Four neighbours at a time, without a branch per edge: whether an edge
+// improves its end is close to a coin toss, and the mispredictions were most
+// of the Dijkstra's time. Each lane computes what the scalar code below
+// computes (the same float operations in the same order: the same distances);
+// the improved neighbours are then written and pushed in the scalar order.
+template <int N, class Push>
+static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int* pred,
+                         const std::array<int, 8>& offsets, float max_dz, Push&& push) {
+  static_assert(N == 4 || N == 8, "4 or 8 neighbours");
+  const cv::Vec3f& p = pts[i];
+  const cv::v_float32x4 px = cv::v_setall_f32(p[0]), py = cv::v_setall_f32(p[1]), pz = cv::v_setall_f32(p[2]);
+  const cv::v_float32x4 vdi = cv::v_setall_f32(di), vmax_dz = cv::v_setall_f32(max_dz);
+  float nds[N];
+  int improved = 0;  // bit k: neighbour k improves
+#pragma GCC unroll 2
+  for (int g = 0; g < N; g += 4) {
+    const int j0 = i + offsets[static_cast<std::size_t>(g)], j1 = i + offsets[static_cast<std::size_t>(g + 1)];
+    const int j2 = i + offsets[static_cast<std::size_t>(g + 2)], j3 = i + offsets[static_cast<std::size_t>(g + 3)];
+    const cv::v_float32x4 dj(dist[j0], dist[j1], dist[j2], dist[j3]);
+    const cv::v_float32x4 dx = cv::v_float32x4(pts[j0][0], pts[j1][0], pts[j2][0], pts[j3][0]) - px;
+    const cv::v_float32x4 dy = cv::v_float32x4(pts[j0][1], pts[j1][1], pts[j2][1], pts[j3][1]) - py;
+    const cv::v_float32x4 dz = cv::v_float32x4(pts[j0][2], pts[j1][2], pts[j2][2], pts[j3][2]) - pz;
+    const cv::v_float32x4 nd = vdi + cv::v_sqrt(dx * dx + dy * dy + dz * dz);
+    const cv::v_float32x4 ok = (dj > vdi) & (cv::v_abs(dz) <= vmax_dz) & (nd < dj);
+    cv::v_store(nds + g, nd);
+    improved |= cv::v_signmask(ok) << g;
+  }
+  while (improved != 0) {
+    const int k = __builtin_ctz(static_cast<unsigned>(improved));
+    improved &= improved - 1;
+    const int j = i + offsets[static_cast<std::size_t>(k)];
+    dist[j] = nds[k];
+    pred[j] = i;
+    push(j, nds[k]);
+  }
+}
+#else
 template <int N, class Push>
 static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int* pred,
                          const std::array<int, 8>& offsets, float max_dz, Push&& push) {
@@ -248,6 +288,7 @@ static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int
     }
   }
 }
+#endif
 
 void GeodesicMapper::runHeap(GeodesicMap& out) {
   if (neighbourCount() == 4)
