@@ -54,20 +54,27 @@ inline int runEnd(const std::uint8_t* row, int u, int end, std::uint8_t value) {
   return u;
 }
 
+// Grows the box of a mask's non-zero pixels (x0..x1, y0..y1 inclusive) by
+// row v, whose non-zero pixels lie in [begin, end).
+inline void addRowToBox(const std::uint8_t* row, int v, int begin, int end, int& x0, int& x1, int& y0, int& y1) {
+  const int first = nextNonZero(row, begin, end);
+  if (first == end) return;
+  if (y0 < 0) y0 = v;
+  y1 = v;
+  x0 = std::min(x0, first);
+  x1 = std::max(x1, lastNonZero(row, std::max(first, x1), end));
+}
+
+cv::Rect boxOf(int x0, int x1, int y0, int y1) {
+  return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+}
+
 // cv::boundingRect of a mask's non-zero pixels, eight at a time across
 // the empty parts of each row (most of a frame is empty).
 cv::Rect nonZeroBox(const cv::Mat1b& mask) {
   int x0 = mask.cols, x1 = -1, y0 = -1, y1 = -1;
-  for (int y = 0; y < mask.rows; ++y) {
-    const auto* row = mask.ptr<std::uint8_t>(y);
-    const int first = nextNonZero(row, 0, mask.cols);
-    if (first == mask.cols) continue;
-    if (y0 < 0) y0 = y;
-    y1 = y;
-    x0 = std::min(x0, first);
-    x1 = std::max(x1, lastNonZero(row, std::max(first, x1), mask.cols));
-  }
-  return y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  for (int y = 0; y < mask.rows; ++y) addRowToBox(mask.ptr<std::uint8_t>(y), y, 0, mask.cols, x0, x1, y0, y1);
+  return boxOf(x0, x1, y0, y1);
 }
 
 // The points of pixels [u, stop) of one row that have a reading (X = rx * z,
@@ -155,22 +162,27 @@ void Segmenter::restoreState(const SegmenterState& state) {
   previous_user_id_ = state.user_id;
 }
 
-void Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background,
-                                           cv::Mat1b& fg) const {
+cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background,
+                                               cv::Mat1b& fg) const {
   const int threshold_mm = static_cast<int>(std::lround(params_.segmentation.threshold * 1000.0));
   const bool have_background = !background.empty() && background.size() == depth.size();
   const auto thr = static_cast<std::uint16_t>(std::clamp(threshold_mm, 0, 65535));
+  // The box of the foreground, found on the way (nonZeroBox's, without a
+  // second pass over the frame).
+  int x0 = depth.cols, x1 = -1, y0 = -1, y1 = -1;
   for (int v = 0; v < depth.rows; ++v) {
     const auto* d = depth.ptr<std::uint16_t>(v);
     auto* f = fg.ptr<std::uint8_t>(v);
     if (!have_background) {
       for (int u = 0; u < depth.cols; ++u) f[u] = d[u] != 0 ? 255 : 0;
+      addRowToBox(f, v, 0, depth.cols, x0, x1, y0, y1);
       continue;
     }
     const auto* b = background.ptr<std::uint16_t>(v);
     // A background pixel with no reading cannot mask anything (the manual's
     // frames are background-removed: their zeros mean "never seen").
     int u = 0;
+    int first = -1, last = -1;  // the first and last 16-pixel blocks with foreground
 #if CV_SIMD128
     // 16 pixels at a time: GCC does not vectorise the scalar loop below for
     // the baseline x86-64 target (no unsigned 16-bit compare in SSE2).
@@ -179,40 +191,79 @@ void Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat
       const cv::v_uint16x8 dv = cv::v_load(d + at), bv = cv::v_load(b + at);
       return (dv != zero) & ((bv == zero) | (cv::v_absdiff(dv, bv) > vthr));
     };
-    for (; u + 16 <= depth.cols; u += 16) cv::v_store(f + u, cv::v_pack(fore8(u), fore8(u + 8)));
+    for (; u + 16 <= depth.cols; u += 16) {
+      const cv::v_uint8x16 fore = cv::v_pack(fore8(u), fore8(u + 8));
+      cv::v_store(f + u, fore);
+      if (cv::v_check_any(fore)) {
+        if (first < 0) first = u;
+        last = u;
+      }
+    }
 #endif
+    const int tail = u;
     for (; u < depth.cols; ++u) {
       const std::uint16_t diff = d[u] > b[u] ? d[u] - b[u] : b[u] - d[u];
       const bool fore = (d[u] != 0) & ((b[u] == 0) | (diff > thr));
       f[u] = static_cast<std::uint8_t>(-static_cast<int>(fore));
     }
+    if (first < 0) first = tail;
+    const int end = tail < depth.cols ? depth.cols : last + 16;  // (a tail: scanned too)
+    if (first < end) addRowToBox(f, v, first, end, x0, x1, y0, y1);
   }
+  return boxOf(x0, x1, y0, y1);
 }
 
 void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst) {
   // cv::erode with a k x k rectangle (anchor at the centre, the image border
   // never erodes), as two separable minimum passes, inside `roi` only; cv::erode
-  // builds a filter engine, with its allocations, on every call.
+  // builds a filter engine, with its allocations, on every call. Each pass
+  // keeps its window's minimum in registers and stores a pixel once.
   const int w = src.cols, h = src.rows, a = k / 2;
   row_.assign(static_cast<std::size_t>(w + 2 * k), 255);  // 255 beyond the border: it never wins a minimum
   row_min_.create(h, w);
+  const int x0 = roi.x, x1 = roi.x + roi.width;
+  // The columns the horizontal windows of [x0, x1) read, inside the frame.
+  const int c0 = std::max(0, x0 - a), c1 = std::min(w, x1 - a + k - 1);
   const int y0 = std::max(0, roi.y - a), y1 = std::min(h, roi.y + roi.height - a + k);
   for (int y = y0; y < y1; ++y) {
-    std::copy_n(src.ptr<std::uint8_t>(y), w, row_.data() + k);
-    const std::uint8_t* r = row_.data() + k - a;
+    const auto* in = src.ptr<std::uint8_t>(y);
+    std::copy(in + c0, in + c1, row_.data() + k + c0);
+    const std::uint8_t* r = row_.data() + k - a;  // r[u + dx]: column u - a + dx
     auto* out = row_min_.ptr<std::uint8_t>(y);
-    for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = r[u];
-    for (int dx = 1; dx < k; ++dx)
-      for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = std::min(out[u], r[u + dx]);
+    int u = x0;
+#if CV_SIMD128
+    for (; u + 16 <= x1; u += 16) {
+      cv::v_uint8x16 m = cv::v_load(r + u);
+      for (int dx = 1; dx < k; ++dx) m = cv::v_min(m, cv::v_load(r + u + dx));
+      cv::v_store(out + u, m);
+    }
+#endif
+    for (; u < x1; ++u) {
+      std::uint8_t m = r[u];
+      for (int dx = 1; dx < k; ++dx) m = std::min(m, r[u + dx]);
+      out[u] = m;
+    }
   }
+  std::array<const std::uint8_t*, 16> rows{};  // the window's rows inside the frame (k <= 15)
   for (int v = roi.y; v < roi.y + roi.height; ++v) {
-    auto* out = dst.ptr<std::uint8_t>(v);
-    std::fill(out + roi.x, out + roi.x + roi.width, std::uint8_t{255});
+    int n = 0;
     for (int dy = 0; dy < k; ++dy) {
       const int y = v - a + dy;
-      if (y < 0 || y >= h) continue;
-      const auto* in = row_min_.ptr<std::uint8_t>(y);
-      for (int u = roi.x; u < roi.x + roi.width; ++u) out[u] = std::min(out[u], in[u]);
+      if (y >= 0 && y < h) rows[static_cast<std::size_t>(n++)] = row_min_.ptr<std::uint8_t>(y);
+    }
+    auto* out = dst.ptr<std::uint8_t>(v);
+    int u = x0;
+#if CV_SIMD128
+    for (; u + 16 <= x1; u += 16) {
+      cv::v_uint8x16 m = cv::v_setall_u8(255);
+      for (int j = 0; j < n; ++j) m = cv::v_min(m, cv::v_load(rows[static_cast<std::size_t>(j)] + u));
+      cv::v_store(out + u, m);
+    }
+#endif
+    for (; u < x1; ++u) {
+      std::uint8_t m = 255;
+      for (int j = 0; j < n; ++j) m = std::min(m, rows[static_cast<std::size_t>(j)][u]);
+      out[u] = m;
     }
   }
 }
@@ -226,24 +277,31 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
   const int majority = k * k / 2;  // 255 when more than this many are 255
   column_counts_.resize(static_cast<std::size_t>(w + 2 * a));
   std::uint8_t* col = column_counts_.data() + a;
+  std::array<const std::uint8_t*, 16> rows{};  // the window's rows, clamped (k <= 15)
   for (int v = 0; v < h; ++v) {
-    std::fill_n(col, w, std::uint8_t{0});
-    for (int dy = -a; dy <= a; ++dy) {
-      const auto* in = src.ptr<std::uint8_t>(std::clamp(v + dy, 0, h - 1));
-      int u = 0;
+    for (int dy = -a; dy <= a; ++dy) rows[static_cast<std::size_t>(dy + a)] = src.ptr<std::uint8_t>(std::clamp(v + dy, 0, h - 1));
+    int u = 0;
 #if CV_SIMD128
-      // (no unsigned byte compare in SSE2 for GCC to vectorise the loop with)
-      for (; u + 16 <= w; u += 16)  // col - 0xFF = col + 1 where the pixel is set
-        cv::v_store(col + u, cv::v_sub_wrap(cv::v_load(col + u), cv::v_load(in + u) != cv::v_setzero_u8()));
+    // The k rows' counts summed in registers, 16 columns at a time (no
+    // unsigned byte compare in SSE2 for GCC to vectorise the loop with).
+    for (; u + 16 <= w; u += 16) {
+      cv::v_uint8x16 count = cv::v_setzero_u8();
+      for (int j = 0; j < k; ++j)  // count - 0xFF = count + 1 where the pixel is set
+        count = cv::v_sub_wrap(count, cv::v_load(rows[static_cast<std::size_t>(j)] + u) != cv::v_setzero_u8());
+      cv::v_store(col + u, count);
+    }
 #endif
-      for (; u < w; ++u) col[u] = static_cast<std::uint8_t>(col[u] + (in[u] != 0));
+    for (; u < w; ++u) {
+      int count = 0;
+      for (int j = 0; j < k; ++j) count += rows[static_cast<std::size_t>(j)][u] != 0;
+      col[u] = static_cast<std::uint8_t>(count);
     }
     for (int j = 1; j <= a; ++j) {
       col[-j] = col[0];
       col[w - 1 + j] = col[w - 1];
     }
     auto* out = dst.ptr<std::uint8_t>(v);
-    int u = 0;
+    u = 0;
 #if CV_SIMD128
     // The window's k column counts summed in registers, 16 pixels at a time.
     const cv::v_uint8x16 vmajority = cv::v_setall_u8(static_cast<std::uint8_t>(majority));
@@ -369,10 +427,13 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   out.user_mask.create(h, w);
 
   const cv::Mat1w& background = background_.update(depth);
-  if (background_.method() == BackgroundMethod::None)
+  cv::Rect roi;  // the foreground's box
+  if (background_.method() == BackgroundMethod::None) {
     foregroundWithoutBackground(depth, out);
-  else
-    thresholdAgainstBackground(depth, background, out.foreground);
+    roi = nonZeroBox(out.foreground);
+  } else {
+    roi = thresholdAgainstBackground(depth, background, out.foreground);
+  }
 
   // Erode, median and contours only where there is foreground: its bounding
   // box plus the filters' reach. Both filters turn an all-zero window into
@@ -381,7 +442,6 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   // of the frame).
   const int median = params_.segmentation.median_blur_size;
   const cv::Rect frame_rect(0, 0, w, h);
-  cv::Rect roi = nonZeroBox(out.foreground);
   if (!roi.empty()) {
     const int pad = std::max(kernel_.cols, 1) / 2 + std::max(median, 1) / 2 + 2;
     roi = cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad) & frame_rect;

@@ -71,7 +71,8 @@ class Segmenter {
   void restoreState(const SegmenterState& state);
 
  private:
-  void thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
+  // Returns the box of the foreground written into fg.
+  cv::Rect thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
   void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);  // segmenter_without_background.cpp
   void erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst);
   void binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst);
