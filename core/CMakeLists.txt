@@ -32,6 +32,7 @@ add_library(opensf_core STATIC
   segmentation/contours.cpp
   segmentation/no_background.cpp
   segmentation/segmenter.cpp
+  segmentation/segmenter_grow.cpp
   segmentation/segmenter_without_background.cpp
   features/geodesic_map.cpp
   features/feature_detector.cpp

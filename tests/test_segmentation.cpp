@@ -183,7 +183,7 @@ struct Room {
   cv::Mat1w depth;
   cv::Rect person;
 };
-Room handMadeRoom() {
+Room handMadeRoom(bool with_person = true) {
   Room room{cv::Mat1w(kH, kW, std::uint16_t{3500}), {}};
   const auto& c = kCamera;
   for (int v = 0; v < kH; ++v) {
@@ -196,7 +196,7 @@ Room handMadeRoom() {
   const int u0 = static_cast<int>(std::lround(c.cx + c.fx * -0.15 / z)), u1 = static_cast<int>(std::lround(c.cx + c.fx * 0.15 / z));
   const int v0 = static_cast<int>(std::lround(c.cy + c.fy * (1.0 - 1.7) / z)), v1 = static_cast<int>(std::lround(c.cy + c.fy * 1.0 / z));
   room.person = cv::Rect(u0, v0, u1 - u0, v1 - v0);
-  room.depth(room.person).setTo(2500);
+  if (with_person) room.depth(room.person).setTo(2500);
   return room;
 }
 
@@ -261,6 +261,57 @@ TEST(Segmentation, NoBackgroundOnASyntheticFrameTracksThePerson) {
   first.process(frame.depth, source->info().intrinsics, with_background);
   const double first_both = cv::countNonZero(with_background.user_mask & truth);
   EXPECT_GT(both, 0.85 * first_both) << "none " << both / person << " of the person, first " << first_both / person;
+}
+
+// A foot on the floor in front of handMadeRoom's person: a 0.2 m wide,
+// 0.2 m long, 5 cm tall block from the person's front (2.5 m) toward the
+// camera. Each pixel's depth is where its ray meets the block (its top, or
+// its front face at 2.3 m). Returns the pixels it covers.
+cv::Mat1b putFootOnTheFloor(Room& room) {
+  const auto& c = kCamera;
+  cv::Mat1b foot(kH, kW, std::uint8_t{0});
+  constexpr double kHeight = 0.05, kFront = 2.3, kBack = 2.5, kHalfWidth = 0.1;
+  for (int v = 0; v < kH; ++v) {
+    const double ry = (v - c.cy) / c.fy;  // the ray's drop per metre of depth (the camera is 1 m up)
+    if (ry <= 0) continue;
+    double z = (1.0 - kHeight) / ry;      // on the top
+    if (z < kFront) z = kFront;           // the front face, if the ray meets it below the top
+    if (z > kBack || ry * z > 1.0) continue;
+    for (int u = 0; u < kW; ++u) {
+      const double x = (u - c.cx) / c.fx * z;
+      if (std::abs(x) > kHalfWidth || room.depth(v, u) < z * 1000) continue;
+      room.depth(v, u) = static_cast<std::uint16_t>(std::lround(z * 1000));
+      foot(v, u) = 255;
+    }
+  }
+  return foot;
+}
+
+TEST(Segmentation, TheGrowThresholdRecoversAFootOnTheFloor) {
+  // Seen from 1 m up, all of a 5 cm foot lies within segmentation.threshold
+  // (0.15 m) of the floor behind it: the threshold alone cuts it off. The
+  // hysteresis brings back what is grow_threshold in front of the floor and
+  // touches the person, and nothing of the floor around it.
+  const Room empty = handMadeRoom(false);
+  Room room = handMadeRoom();
+  const cv::Mat1b foot = putFootOnTheFloor(room);
+  ASSERT_GT(cv::countNonZero(foot), 40);
+  const auto footPixelsInMask = [&](double grow) {
+    Segmenter::Params p = params();
+    p.segmentation.grow_threshold = grow;
+    Segmenter seg(p);
+    UserSegment out;
+    seg.process(empty.depth, kCamera, out);
+    seg.process(room.depth, kCamera, out);
+    EXPECT_NE(out.user_id, 0);
+    // Nothing beyond the person and the foot.
+    cv::Mat1b either = foot.clone();
+    either(room.person).setTo(255);
+    EXPECT_EQ(cv::countNonZero(out.user_mask & ~either), 0) << "grow " << grow;
+    return cv::countNonZero(out.user_mask & foot) / static_cast<double>(cv::countNonZero(foot));
+  };
+  EXPECT_LT(footPixelsInMask(0.0), 0.05);   // off: the threshold's cut
+  EXPECT_GT(footPixelsInMask(0.03), 0.5);   // the part 3 cm or more in front of the floor
 }
 
 TEST(Segmentation, NoBackgroundOnTheRealFullSceneTracksThePerson) {

@@ -40,6 +40,7 @@ struct SegmentationParams {
   int user = 0;
   double max_depth = 4.0;
   double depth_edge = 0.15;
+  double grow_threshold = 0.03;
 
   void visit(const ParamVisitor& v) {
     v({.key = "segmentation.threshold", .label = "Threshold", .unit = "m",
@@ -78,6 +79,12 @@ struct SegmentationParams {
               "keep one component.",
        .min = 0.02, .max = 2.0, .step = 0.01},
       &depth_edge);
+    v({.key = "segmentation.grow_threshold", .label = "Grow threshold", .unit = "m",
+       .doc = "A second, lower threshold (hysteresis): pixels at least this far in front of the "
+              "background that touch the tracked user, with no step above the threshold to it, join "
+              "the user. Recovers the feet on the floor, which the threshold cuts (0 = off).",
+       .min = 0.0, .max = 2.0, .step = 0.005},
+      &grow_threshold);
   }
 };
 

@@ -514,6 +514,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;
     attachParts(*tracked, out, depth, camera);
+    if (background_.method() != BackgroundMethod::None) {
+      const cv::Rect grown = growUser(*tracked, depth, background);
+      area |= grown;
+      labels_dirty_ |= grown;
+    }
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);

@@ -83,6 +83,10 @@ class Segmenter {
   void attachParts(const UserInfo& user, const UserSegment& out, const cv::Mat1w& depth, const CameraIntrinsics& camera);
   bool partOfUserWithoutBackground(const UserInfo& user, std::uint8_t label, const std::vector<cv::Point>& part,
                                    const UserSegment& out, const cv::Mat1w& depth, const CameraIntrinsics& camera);
+  // Hysteresis (segmenter_grow.cpp): the tracked user's label grows into
+  // touching pixels at least segmentation.grow_threshold in front of the
+  // background. Returns the box of what it added.
+  cv::Rect growUser(const UserInfo& user, const cv::Mat1w& depth, const cv::Mat1w& background);
   // How near a shadow-cut part must be to the user's outline to belong to it (pixels).
   static int gapFor(int width);
 
@@ -109,6 +113,7 @@ class Segmenter {
   std::array<double, kMaxUsers> sum_u_{}, sum_v_{};
   std::array<int, 256> id_of_label_{};
   std::vector<std::uint16_t> scratch_;
+  std::vector<int> grow_stack_;  // growUser's flood: pixel indices (y * width + x)
   std::vector<char> is_candidate_;
   FloorFitter floor_fitter_;  // background none
   std::vector<std::int16_t> near3_;  // background none: three rows of 1x3 nearest readings
