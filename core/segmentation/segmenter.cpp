@@ -515,7 +515,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     out.centroid = tracked->centroid;
     attachParts(*tracked, out, depth, camera);
     if (background_.method() != BackgroundMethod::None) {
-      const cv::Rect grown = growUser(*tracked, depth, background);
+      const cv::Rect grown = growUser(*tracked, out, depth, background);
       area |= grown;
       labels_dirty_ |= grown;
     }

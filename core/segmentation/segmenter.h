@@ -86,7 +86,7 @@ class Segmenter {
   // Hysteresis (segmenter_grow.cpp): the tracked user's label grows into
   // touching pixels at least segmentation.grow_threshold in front of the
   // background. Returns the box of what it added.
-  cv::Rect growUser(const UserInfo& user, const cv::Mat1w& depth, const cv::Mat1w& background);
+  cv::Rect growUser(const UserInfo& user, const UserSegment& out, const cv::Mat1w& depth, const cv::Mat1w& background);
   // How near a shadow-cut part must be to the user's outline to belong to it (pixels).
   static int gapFor(int width);
 

@@ -19,7 +19,8 @@
 
 namespace opensf {
 
-cv::Rect Segmenter::growUser(const UserInfo& user, const cv::Mat1w& depth, const cv::Mat1w& background) {
+cv::Rect Segmenter::growUser(const UserInfo& user, const UserSegment& out, const cv::Mat1w& depth,
+                             const cv::Mat1w& background) {
   const double low_m = params_.segmentation.grow_threshold, high_m = params_.segmentation.threshold;
   if (user.contour < 0 || background.size() != depth.size() || !(low_m > 0) || !(low_m < high_m)) return {};
   std::uint8_t label = 0;
@@ -41,10 +42,13 @@ cv::Rect Segmenter::growUser(const UserInfo& user, const cv::Mat1w& depth, const
   grow_stack_.clear();
 
   std::uint8_t* labels = labels_.ptr<std::uint8_t>(0);  // continuous, w x h
-  const auto depthAt = [&](int x, int y) { return static_cast<int>(depth.ptr<std::uint16_t>(y)[x]); };
+  const std::uint16_t* depth0 = depth.ptr<std::uint16_t>(0);
+  const std::uint16_t* background0 = background.ptr<std::uint16_t>(0);
+  const auto dstep = static_cast<int>(depth.step1()), bstep = static_cast<int>(background.step1());
+  const auto depthAt = [&](int x, int y) { return static_cast<int>(depth0[y * dstep + x]); };
   // How far in front of the background (mm); -1 without both readings.
   const auto inFront = [&](int x, int y) {
-    const int d = depthAt(x, y), b = background.ptr<std::uint16_t>(y)[x];
+    const int d = depth0[y * dstep + x], b = background0[y * bstep + x];
     return d != 0 && b != 0 ? b - d : -1;
   };
   constexpr int kDx[4] = {1, -1, 0, 0}, kDy[4] = {0, 0, 1, -1};
@@ -74,18 +78,15 @@ cv::Rect Segmenter::growUser(const UserInfo& user, const cv::Mat1w& depth, const
     x1 = std::max(x1, x);
     y1 = std::max(y1, y);
   };
-  // Seeds: pixels that may join and touch the user (a pixel with a reading).
-  for (int y = bounds.y; y < bounds.y + bounds.height; ++y)
-    for (int x = bounds.x; x < bounds.x + bounds.width; ++x) {
-      if (!joins(x, y)) continue;
-      for (int k = 0; k < 4; ++k) {
-        const int nx = x + kDx[k], ny = y + kDy[k];
-        if (labels[ny * w + nx] == label && depthAt(nx, ny) != 0 && continuous(x, y, nx, ny)) {
-          add(x, y);
-          break;
-        }
-      }
+  // Seeds: pixels that may join next to the user's outline (its pixels
+  // with a reading): only the outline can touch what lies outside.
+  for (const cv::Point& p : out.contours[static_cast<std::size_t>(user.contour)]) {
+    if (!bounds.contains(p) || labels[p.y * w + p.x] != label || depthAt(p.x, p.y) == 0) continue;
+    for (int k = 0; k < 4; ++k) {
+      const int nx = p.x + kDx[k], ny = p.y + kDy[k];
+      if (bounds.contains({nx, ny}) && joins(nx, ny) && continuous(p.x, p.y, nx, ny)) add(nx, ny);
     }
+  }
   while (!grow_stack_.empty()) {
     const int i = grow_stack_.back();
     grow_stack_.pop_back();
