@@ -342,7 +342,9 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, const 
         near = d.x * d.x + d.y * d.y <= gap * gap;
       }
     if (near && without_background && !partOfUserWithoutBackground(user, label, part, out, depth, camera)) near = false;
-    if (near) filler_.fill(labels_, part, label);
+    if (!near) continue;
+    filler_.fill(labels_, part, label);
+    if (attached_count_ < kMaxUsers) attached_[static_cast<std::size_t>(attached_count_++)] = static_cast<int>(i);
   }
 }
 
@@ -510,6 +512,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     for (const auto& info : out.users)
       if (info.id == params_.segmentation.user) tracked = &info;
   }
+  attached_count_ = 0;
   if (tracked) {
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;

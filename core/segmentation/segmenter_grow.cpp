@@ -78,13 +78,17 @@ cv::Rect Segmenter::growUser(const UserInfo& user, const UserSegment& out, const
     x1 = std::max(x1, x);
     y1 = std::max(y1, y);
   };
-  // Seeds: pixels that may join next to the user's outline (its pixels
-  // with a reading): only the outline can touch what lies outside.
-  for (const cv::Point& p : out.contours[static_cast<std::size_t>(user.contour)]) {
-    if (!bounds.contains(p) || labels[p.y * w + p.x] != label || depthAt(p.x, p.y) == 0) continue;
-    for (int k = 0; k < 4; ++k) {
-      const int nx = p.x + kDx[k], ny = p.y + kDy[k];
-      if (bounds.contains({nx, ny}) && joins(nx, ny) && continuous(p.x, p.y, nx, ny)) add(nx, ny);
+  // Seeds: pixels that may join next to the user's outlines (its own and
+  // the parts attached to it; their pixels with a reading): only an outline
+  // can touch what lies outside.
+  for (int c = -1; c < attached_count_; ++c) {
+    const int contour = c < 0 ? user.contour : attached_[static_cast<std::size_t>(c)];
+    for (const cv::Point& p : out.contours[static_cast<std::size_t>(contour)]) {
+      if (!bounds.contains(p) || labels[p.y * w + p.x] != label || depthAt(p.x, p.y) == 0) continue;
+      for (int k = 0; k < 4; ++k) {
+        const int nx = p.x + kDx[k], ny = p.y + kDy[k];
+        if (bounds.contains({nx, ny}) && joins(nx, ny) && continuous(p.x, p.y, nx, ny)) add(nx, ny);
+      }
     }
   }
   while (!grow_stack_.empty()) {
