@@ -314,6 +314,33 @@ TEST(Segmentation, TheGrowThresholdRecoversAFootOnTheFloor) {
   EXPECT_GT(footPixelsInMask(0.03), 0.5);   // the part 3 cm or more in front of the floor
 }
 
+TEST(Segmentation, TheGrowThresholdAlsoGrowsFromAPartAttachedToTheUser) {
+  // A foot cut off the leg by a row without readings (a shadow) is a part
+  // attached to the user, and all of it is the user's (it reaches beyond the
+  // user's box by more than the attaching gap); what the threshold cut off
+  // the foot grows from it.
+  const cv::Mat1w wall(kH, kW, std::uint16_t{3000});
+  cv::Mat1w frame = wall.clone();
+  frame(cv::Rect(60, 20, 30, 60)).setTo(1500);  // the person, rows 20-79
+  frame.row(80).setTo(0);                         // the shadow's row
+  frame(cv::Rect(65, 81, 10, 9)).setTo(2800);     // the foot's part: 0.2 m in front of the wall
+  const cv::Rect cut(65, 90, 10, 6);              // within the growth's reach (2 x 4 px here) of the part
+  frame(cut).setTo(2900);                         // 0.1 m in front: below the threshold
+  const auto cutPixelsInMask = [&](double grow) {
+    Segmenter::Params p = params();
+    p.segmentation.grow_threshold = grow;
+    Segmenter seg(p);
+    UserSegment out;
+    seg.process(wall, kCamera, out);
+    seg.process(frame, kCamera, out);
+    EXPECT_NE(out.user_id, 0);
+    EXPECT_GT(cv::countNonZero(out.user_mask(cv::Rect(65, 82, 10, 7))), 30) << "the part is attached";
+    return cv::countNonZero(out.user_mask(cut));
+  };
+  EXPECT_EQ(cutPixelsInMask(0.0), 0);
+  EXPECT_EQ(cutPixelsInMask(0.03), cut.area());
+}
+
 TEST(Segmentation, NoBackgroundOnTheRealFullSceneTracksThePerson) {
   // ITOP: a person walking in a room, wall, floor and furniture in view. The
   // box is hand-checked on the depth image (head top row 72, the hands at

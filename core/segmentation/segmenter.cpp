@@ -517,6 +517,10 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;
     attachParts(*tracked, out, depth, camera);
+    // An attached part can reach beyond the users' area (it need only come
+    // near the outline): the passes below cover it whole.
+    for (int k = 0; k < attached_count_; ++k)
+      area |= cv::boundingRect(out.contours[static_cast<std::size_t>(attached_[static_cast<std::size_t>(k)])]);
     if (background_.method() != BackgroundMethod::None) {
       const cv::Rect grown = growUser(*tracked, out, depth, background);
       area |= grown;

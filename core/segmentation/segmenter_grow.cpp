@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/segmentation/segmenter.h"
 
 namespace opensf {
@@ -30,11 +32,14 @@ cv::Rect Segmenter::growUser(const UserInfo& user, const UserSegment& out, const
   const int low = static_cast<int>(std::lround(low_m * 1000.0));
   const int high = static_cast<int>(std::lround(high_m * 1000.0));
   const int w = depth.cols, h = depth.rows;
-  // Within a reach of the user's box, one pixel in from the frame's edge
-  // (the 4 neighbours need no checks).
+  // Within a reach of the box of the user and its attached parts, one pixel
+  // in from the frame's edge (the 4 neighbours need no checks).
+  cv::Rect box = user.box;
+  for (int c = 0; c < attached_count_; ++c)
+    box |= cv::boundingRect(out.contours[static_cast<std::size_t>(attached_[static_cast<std::size_t>(c)])]);
   const int reach = 2 * gapFor(w);
-  const cv::Rect bounds = cv::Rect(user.box.x - reach, user.box.y - reach, user.box.width + 2 * reach,
-                                   user.box.height + 2 * reach) & cv::Rect(1, 1, w - 2, h - 2);
+  const cv::Rect bounds = cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) &
+                          cv::Rect(1, 1, w - 2, h - 2);
   if (bounds.empty()) return {};
   // Room for every pixel once, so no frame allocates.
   const std::size_t pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
