@@ -405,14 +405,15 @@ const JointTruth* truthOf(const FrameResult& r, const char* name) {
 }
 
 TEST(SkeletonFitting, APersonWhoLeavesAndComesBackIsPickedUpAgain) {
-  // Stands with arms out, walks out of view to the left, comes back.
+  // Stands with arms out, walks out of view to the left (yaw -90 faces -x),
+  // comes back facing the way it walks.
   MotionClip clip = parseMotionClip(
       R"({"name": "test_leave", "fps": 30, "keys": [
         {"dt": 0.0, "pose": {"x": 0.0, "z": 2.6, "right_shoulder_abduct": 60, "left_shoulder_abduct": 60}},
         {"dt": 1.0, "pose": {}},
-        {"dt": 0.5, "pose": {"yaw": 90}},
-        {"dt": 3.0, "pose": {"x": -3.5}, "gait": "walk"},
         {"dt": 0.5, "pose": {"yaw": -90}},
+        {"dt": 3.0, "pose": {"x": -3.5}, "gait": "walk"},
+        {"dt": 0.5, "pose": {"yaw": 90}},
         {"dt": 3.0, "pose": {"x": 0.0}, "gait": "walk"},
         {"dt": 0.7, "pose": {"yaw": 0}},
         {"dt": 1.5, "pose": {}}]})",
@@ -428,10 +429,11 @@ TEST(SkeletonFitting, APersonWhoLeavesAndComesBackIsPickedUpAgain) {
   }
   EXPECT_TRUE(lost) << "the person never left the view";
   ASSERT_TRUE(r.skeleton.fitted);
-  EXPECT_EQ(r.skeleton.find("head")->state, JointState::Tracked);
-  EXPECT_LT((r.skeleton.find("head")->position - truthOf(r, "head")->position).norm(), 0.10f);
-  // Known bug, not asserted: after this re-entry the hands come out swapped
-  // (each about 1.4 m off). See docs/fitting.md.
+  for (const char* name : {"head", "left_hand", "right_hand"}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(r.skeleton.find(name)->state, JointState::Tracked);
+    EXPECT_LT((r.skeleton.find(name)->position - truthOf(r, name)->position).norm(), 0.10f);
+  }
 }
 
 TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
@@ -547,6 +549,22 @@ TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
     EXPECT_GT(e.overall.detectionRate(), 0.95);
     EXPECT_GE(e.first_full_skeleton, 0);
   }
+}
+
+// The full body on a person standing still (measured 5.5 cm; 10.5 before
+// foot labels gave way across the body, the right foot never tracked).
+TEST(SkeletonFitting, FullBodyStandingStillHasBothFeet) {
+  ParamSet params;
+  params.fitting.skeleton = "full";
+  const EvalSummary e = scoreClip("still", params);
+  EXPECT_LT(100 * e.overall.meanError(), 6.5);
+  EXPECT_GE(e.first_full_skeleton, 0);
+  for (const auto& joint : e.joints)
+    if (joint.name == "left_foot" || joint.name == "right_foot") {
+      SCOPED_TRACE(joint.name);
+      EXPECT_GT(joint.detected, joint.visible / 2);
+      EXPECT_LT(100 * joint.meanError(), 10.0);
+    }
 }
 
 }  // namespace
