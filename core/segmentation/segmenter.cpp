@@ -400,7 +400,9 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, const 
         near = d.x * d.x + d.y * d.y <= gap * gap;
       }
     if (near && without_background && !partOfUserWithoutBackground(user, label, part, out, depth, camera)) near = false;
-    if (near) filler_.fill(labels_, part, label);
+    if (!near) continue;
+    filler_.fill(labels_, part, label);
+    if (attached_count_ < kMaxUsers) attached_[static_cast<std::size_t>(attached_count_++)] = static_cast<int>(i);
   }
 }
 
@@ -570,10 +572,20 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     for (const auto& info : out.users)
       if (info.id == params_.segmentation.user) tracked = &info;
   }
+  attached_count_ = 0;
   if (tracked) {
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;
     attachParts(*tracked, out, depth, camera);
+    // An attached part can reach beyond the users' area (it need only come
+    // near the outline): the passes below cover it whole.
+    for (int k = 0; k < attached_count_; ++k)
+      area |= cv::boundingRect(out.contours[static_cast<std::size_t>(attached_[static_cast<std::size_t>(k)])]);
+    if (background_.method() != BackgroundMethod::None) {
+      const cv::Rect grown = growUser(*tracked, out, depth, background);
+      area |= grown;
+      labels_dirty_ |= grown;
+    }
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
