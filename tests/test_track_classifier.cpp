@@ -326,6 +326,22 @@ TEST(FootLabels, AFootLabelAcrossTheBodyGivesWayToTheFootOnItsSide) {
   EXPECT_EQ(roleOf(feet({right_foot, left_foot}, no_head), 1), Role::LeftFoot);
 }
 
+// The head's track can change id (a new track while the old one is lost);
+// if the new one is too young then, the label goes to a shoulder's bump and
+// stayed there while it lived (synthetic:still at 1.70 m: head 23 cm off).
+// It gives way to a free track old enough and clearly higher; a track only a
+// little higher, or too young, does not take it.
+TEST(HeadLabel, AHeadLabelOnAShoulderGivesWayToAClearlyHigherTrack) {
+  const Track shoulder = track(1, {0.18f, -0.45f, 0}, 40);
+  const TrackLabels before = {{1, Role::Head}};
+  const auto head = [&](const Track& other) {
+    return classify(classifier(), "upper", {shoulder, other}, torsoOnly(), before).labels;
+  };
+  EXPECT_EQ(roleOf(head(track(2, {0.0f, -0.7f, 0.02f}, 20)), 2), Role::Head);
+  EXPECT_EQ(head(track(2, {0.1f, -0.52f, 0.02f}, 20)), before);
+  EXPECT_EQ(head(track(2, {0.0f, -0.7f, 0.02f}, 3)), before);
+}
+
 // By geometry the head is the track nearest the torso in XZ among those well
 // above it: a bump just above the torso (a shoulder, an elbow) that is nearer
 // in XZ does not take the head (with search_radius 0.35 such a track lived

@@ -32,6 +32,9 @@ constexpr double kGeometricHeadReach = 2.5;
 // The head lies at least this far above the torso (metres, reference size)
 // when classified by geometry.
 constexpr double kHeadMinHeight = 0.3;
+// A free track this much higher (metres, reference size) is the head rather
+// than the labelled one.
+constexpr double kClearlyHigher = 0.15;
 // A hand this far across the body (metres, reference size) is on the wrong side.
 constexpr double kClearlyAcross = 0.12;
 // A free track this much farther from the centre along the body (metres,
@@ -136,6 +139,19 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
            !v.fails(t, r, t.state != TrackState::Measured, VerdictReason::Extrapolated);
   };
   const double limb_geodesic = params_.min_limb_geodesic * size;
+
+  // A head label can sit on a shoulder's bump: taken while the head's own
+  // track was too young (its id changed), it stays while the bump lives.
+  // It gives way to a free track old enough for the head and clearly higher.
+  if (const Track* held = trackOf(labels, tracks, FeatureRole::Head); held && !params_.by_motion) {
+    const double higher = kClearlyHigher * size;
+    const bool head_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
+      return !labelled(labels, t.id) && t.state == TrackState::Measured && t.age >= c.head_min_lifetime &&
+             t.mean_speed <= c.head_max_mean_speed && -t.relative.y() > -held->relative.y() + higher &&
+             std::hypot(t.relative.x(), t.relative.z()) < kGeometricHeadReach * c.head_max_xz_distance;
+    });
+    if (head_waits) std::erase_if(labels, [](const auto& l) { return l.second == FeatureRole::Head; });
+  }
 
   if (wants(FeatureRole::Head)) {
     constexpr FeatureRole kHead = FeatureRole::Head;
