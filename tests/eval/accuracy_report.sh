@@ -27,6 +27,20 @@ out=$2
     echo '```'
   done
   echo
+  echo "## Other people, other draws"
+  echo
+  echo "The clips' person is 1.75 m tall, the models' reference size, and one noise"
+  echo "draw (\`synthetic.seed\` 1). Left and right after a turn hang on small input"
+  echo "changes, so one run is one draw: the same clips for people of other heights"
+  echo "and for other seeds (upper body, all clips):"
+  echo
+  echo '```'
+  for setting in synthetic.height=1.60 synthetic.height=1.70 synthetic.height=1.75 synthetic.height=1.80 \
+                 synthetic.height=1.90 synthetic.seed=2 synthetic.seed=3; do
+    printf '%-22s %s\n' "$setting" "$("$opensf" eval --all-clips --set "$setting" | tail -n 1 | sed 's/^all clips (upper): //; s/, fitting.*//')"
+  done
+  echo '```'
+  echo
   echo "## Feature points, \`opensf eval --all-clips --features\`"
   echo
   echo "Issue 5's target: a feature point within 10 cm of each visible head, hand and"
