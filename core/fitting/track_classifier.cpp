@@ -140,40 +140,42 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   };
   const double limb_geodesic = params_.min_limb_geodesic * size;
 
+  // The manual takes the highest track within head_max_xz_distance of the
+  // torso. The torso (the mask's centroid) moves toward a raised or reaching
+  // arm, so without the motion rule the nearest track in XZ within 2.5 times
+  // that distance is taken instead, and only one well above the torso: a bump
+  // near it (a shoulder, an elbow) must not win by being nearest in XZ.
+  constexpr FeatureRole kHead = FeatureRole::Head;
+  const double xz_limit = params_.by_motion ? c.head_max_xz_distance : kGeometricHeadReach * c.head_max_xz_distance;
+  const double min_height = params_.by_motion ? 0.0 : kHeadMinHeight * size;
+  const auto xzOf = [](const Track& t) { return std::hypot(t.relative.x(), t.relative.z()); };
+  const auto headCandidate = [&](const Track& t, Verdicts& v) {
+    return free(t, kHead, v) &&
+           !v.fails(t, kHead, t.age < c.head_min_lifetime, VerdictReason::TooYoung, t.age, c.head_min_lifetime) &&
+           !v.fails(t, kHead, t.mean_speed > c.head_max_mean_speed, VerdictReason::TooFast, t.mean_speed,
+                    c.head_max_mean_speed) &&
+           !v.fails(t, kHead, -t.relative.y() <= min_height, VerdictReason::NotAboveTorso, -t.relative.y(), min_height) &&
+           !v.fails(t, kHead, xzOf(t) > xz_limit, VerdictReason::TooFarXZ, xzOf(t), xz_limit);
+  };
+
   // A head label can sit on a shoulder's bump: taken while the head's own
   // track was too young (its id changed), it stays while the bump lives.
-  // It gives way to a free track old enough for the head and clearly higher.
-  if (const Track* held = trackOf(labels, tracks, FeatureRole::Head); held && !params_.by_motion) {
+  // It gives way to a free track that qualifies for the head and is clearly
+  // higher.
+  if (const Track* held = trackOf(labels, tracks, kHead); held && !params_.by_motion) {
     const double higher = kClearlyHigher * size;
     const bool head_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
-      return !labelled(labels, t.id) && t.state == TrackState::Measured && t.age >= c.head_min_lifetime &&
-             t.mean_speed <= c.head_max_mean_speed && -t.relative.y() > -held->relative.y() + higher &&
-             std::hypot(t.relative.x(), t.relative.z()) < kGeometricHeadReach * c.head_max_xz_distance;
+      return headCandidate(t, silent) && -t.relative.y() > -held->relative.y() + higher;
     });
-    if (head_waits) std::erase_if(labels, [](const auto& l) { return l.second == FeatureRole::Head; });
+    if (head_waits) std::erase_if(labels, [](const auto& l) { return l.second == kHead; });
   }
 
-  if (wants(FeatureRole::Head)) {
-    constexpr FeatureRole kHead = FeatureRole::Head;
-    // The manual takes the highest track within head_max_xz_distance of the
-    // torso. The torso (the mask's centroid) moves toward a raised or reaching
-    // arm, so without the motion rule the nearest track in XZ within 2.5 times
-    // that distance is taken instead.
-    const double xz_limit = params_.by_motion ? c.head_max_xz_distance : kGeometricHeadReach * c.head_max_xz_distance;
+  if (wants(kHead)) {
     const Track* best = nullptr;
     double best_xz = 0;
     for (const auto& t : tracks) {
-      if (!free(t, kHead, why)) continue;
-      if (why.fails(t, kHead, t.age < c.head_min_lifetime, VerdictReason::TooYoung, t.age, c.head_min_lifetime)) continue;
-      if (why.fails(t, kHead, t.mean_speed > c.head_max_mean_speed, VerdictReason::TooFast, t.mean_speed,
-                    c.head_max_mean_speed))
-        continue;
-      // Well above the torso: a bump near it (a shoulder, an elbow) must
-      // not win by being nearest in XZ.
-      const double min_height = params_.by_motion ? 0.0 : kHeadMinHeight * size;
-      if (why.fails(t, kHead, -t.relative.y() <= min_height, VerdictReason::NotAboveTorso, -t.relative.y(), min_height)) continue;
-      const double xz = std::hypot(t.relative.x(), t.relative.z());
-      if (why.fails(t, kHead, xz > xz_limit, VerdictReason::TooFarXZ, xz, xz_limit)) continue;
+      if (!headCandidate(t, why)) continue;
+      const double xz = xzOf(t);
       if (params_.by_motion)
         why.qualified(t, kHead, VerdictRanking::HighestAboveTorso, -t.relative.y(), xz_limit);
       else
