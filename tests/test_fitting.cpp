@@ -110,6 +110,7 @@ PoseProblem problemFor(const SkeletonKinematics& kin, const PoseVector& truth, c
   problem.previous = start;
   problem.angle_pull = 1e-6;
   problem.size_pull = 1e-6;
+  problem.size_prior = 0;
   return problem;
 }
 
@@ -183,6 +184,27 @@ TEST(PoseMinimisers, HeadingDrawsTheYaw) {
     problem.residuals(ccd, residuals);
     EXPECT_NEAR(residuals.squaredNorm(), problem.energy(ccd), 1e-12);
   }
+}
+
+// With no target, the size settles where the pull toward last frame's size
+// and the prior toward the reference body (1) balance, in both minimisers.
+TEST(PoseMinimisers, SizePriorDrawsTheSizeTowardTheReference) {
+  SkeletonKinematics kin(skeletonModel("lower"));
+  const PoseVector start = kin.restPose({0.0, 0.0, 2.5}, 0.8);
+  PoseProblem problem(kin);
+  problem.targets.resize(kin.model().joints.size());
+  problem.previous = start;
+  problem.size_pull = 0.5;
+  problem.size_prior = 0.3;
+  PoseVector ccd = start, lm = start;
+  for (int sweep = 0; sweep < 30; ++sweep) minimiseCcd(problem, ccd);
+  minimiseLm(problem, lm, 2000);
+  const double balance = (0.5 * 0.8 + 0.3 * 1.0) / (0.5 + 0.3);
+  EXPECT_NEAR(ccd[kin.sizeIndex()], balance, 0.01);
+  EXPECT_NEAR(lm[kin.sizeIndex()], balance, 0.01);
+  Eigen::VectorXd residuals;
+  problem.residuals(ccd, residuals);
+  EXPECT_NEAR(residuals.squaredNorm(), problem.energy(ccd), 1e-12);
 }
 
 // A synthetic person who stands still from frame 1 (no walk in).
@@ -583,6 +605,21 @@ TEST(SkeletonFitting, AWiderTrackingSearchRadiusKeepsTheFit) {
     ParamSet params;
     params.tracking.search_radius = radius;
     EXPECT_LT(100 * scoreClip("still", params).overall.meanError(), 6.5);
+  }
+}
+
+// The lower body has no head to hold its size up: without the size prior
+// it shrank to the limit (0.75) on a person standing still, the pelvis and
+// hips 25-28 cm off, the torso 33 cm (measured with the prior: 9-15 cm).
+TEST(SkeletonFitting, TheLowerBodyKeepsItsSize) {
+  ParamSet params;
+  params.fitting.skeleton = "lower";
+  const EvalSummary e = scoreClip("still", params, 120);
+  for (const auto& j : e.joints) {
+    if (j.name != "pelvis" && j.name != "left_hip" && j.name != "right_hip") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 40);
+    EXPECT_LT(100 * j.meanError(), 16.0);
   }
 }
 

@@ -17,6 +17,7 @@ struct FittingParams {
   int ccd_max_iter = 1;
   double ccd_change_thresh = 0.001;
   bool ccd_minimize_size = true;
+  double size_prior = 0.3;
   bool classify_by_motion = false;
   double limb_min_geodesic = 0.35;
   double joint_smoothing = 0.0;
@@ -72,6 +73,13 @@ struct FittingParams {
               "bone). The manipulator never does: it has one end effector to size it by.",
        .manual = "setFitCCDMinimzeSize"},
       &ccd_minimize_size);
+    v({.key = "fitting.size_prior", .label = "Size prior",
+       .doc = "Pull of the optimised size toward the reference body (1.75 m tall), per squared "
+              "size unit: people's sizes scatter about it, and the lower body has nothing above the "
+              "pelvis to hold its size up (without the pull it shrinks to the limit, 0.75). "
+              "0 leaves the size to the data alone.",
+       .min = 0.0, .max = 5.0, .step = 0.05},
+      &size_prior);
     v({.key = "fitting.classify_by_motion", .label = "Classify hands by motion",
        .doc = "The manual's rule: a hand (or the manipulator's end) is classified only once it has "
               "moved (minSummedRelMeanSpeed). Off: geometry stands in for motion, so a person "

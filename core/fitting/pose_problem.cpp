@@ -23,7 +23,7 @@ int PoseProblem::residualCount() const {
   int n = 0;
   for (const auto& t : targets) n += t.active ? 3 : 0;
   for (int i = 0; i < kin_->sizeIndex(); ++i) n += isTranslation(kin_->dof(i).kind) ? 0 : 1;
-  return n + (optimise_size ? 1 : 0) + (headingActive() ? 1 : 0);
+  return n + (optimise_size ? 2 : 0) + (headingActive() ? 1 : 0);
 }
 
 void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const {
@@ -44,15 +44,18 @@ void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const 
     const double unit = isRotation(k) ? kRadiansPerDegree : 1.0;
     out[r++] = angle * (pose[i] - previous[i]) * unit;
   }
-  if (optimise_size) out[r++] = std::sqrt(size_pull) * (pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()]);
+  if (optimise_size) {
+    out[r++] = std::sqrt(size_pull) * (pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()]);
+    out[r++] = std::sqrt(size_prior) * (pose[kin_->sizeIndex()] - 1.0);
+  }
   if (headingActive()) out[r++] = std::sqrt(heading_weight) * (pose[heading_dof] - heading) * kRadiansPerDegree;
 }
 
 double PoseProblem::dofPrior(const PoseVector& pose, int i) const {
   if (i == kin_->sizeIndex()) {
     if (!optimise_size) return 0;
-    const double d = pose[i] - previous[i];
-    return size_pull * d * d;
+    const double d = pose[i] - previous[i], r = pose[i] - 1.0;
+    return size_pull * d * d + size_prior * r * r;
   }
   const DofKind k = kin_->dof(i).kind;
   if (isTranslation(k)) return 0;

@@ -30,6 +30,10 @@ class PoseProblem {
   PoseVector previous;                // the pull's anchor
   double angle_pull = 0.005;          // per squared radian
   double size_pull = 0.5;             // per squared size unit
+  // People's sizes scatter about the reference body's (1.75 m): a weak
+  // prior toward it holds the size where nothing else does (the lower body
+  // has no head to hold it up). Per squared size unit (fitting.size_prior).
+  double size_prior = 0.3;
   bool optimise_size = true;
   // The root's yaw (its dof `heading_dof`, degrees) drawn toward
   // `heading`; off when the weight is 0 (per squared radian).

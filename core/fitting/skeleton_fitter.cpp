@@ -281,6 +281,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
 
   problem.previous = state_.pose;
   problem.optimise_size = params_.fitting.ccd_minimize_size && model_->optimise_size;
+  problem.size_prior = params_.fitting.size_prior;
   PoseVector pose = state_.pose;
   const int rounds = first ? std::max(params_.fitting.ccd_max_iter, kFirstFrameRounds) : params_.fitting.ccd_max_iter;
   minimise(in, pose, rounds, out);
@@ -324,10 +325,12 @@ double SkeletonFitter::dataEnergy(const FitInput& in, const PoseVector& pose) {
   kinematics_->forward(pose, posed_);
   computeTargets(in, posed_, pose[kinematics_->sizeIndex()]);
   const double angle = problem.angle_pull, size = problem.size_pull, heading = problem.heading_weight;
-  problem.angle_pull = problem.size_pull = problem.heading_weight = 0;
+  const double prior = problem.size_prior;
+  problem.angle_pull = problem.size_pull = problem.heading_weight = problem.size_prior = 0;
   const double e = problem.energy(pose);
   problem.angle_pull = angle;
   problem.size_pull = size;
+  problem.size_prior = prior;
   problem.heading_weight = heading;
   return e;
 }
