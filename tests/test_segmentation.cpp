@@ -314,6 +314,32 @@ TEST(Segmentation, TheGrowThresholdRecoversAFootOnTheFloor) {
   EXPECT_GT(footPixelsInMask(0.03), 0.5);   // the part 3 cm or more in front of the floor
 }
 
+TEST(Segmentation, APartIsAttachedAfterAFrameWithTwoPeople) {
+  // The attached part takes the tracked user's label. A frame with two
+  // people leaves a second candidate behind in the segmenter's table; when
+  // the next frame's user has that candidate's contour index (a part found
+  // before it in scan order), the part must still get this frame's label,
+  // not the stale one (which maps to nobody): synthetic:reach_forward lost
+  // both arms reaching at the camera this way.
+  Segmenter seg(params());
+  UserSegment out;
+  const cv::Mat1w wall(kH, kW, std::uint16_t{3000});
+  seg.process(wall, kCamera, out);
+  cv::Mat1w two = wall.clone();
+  two(cv::Rect(20, 30, 30, 60)).setTo(1500);
+  two(cv::Rect(100, 30, 30, 60)).setTo(1600);
+  seg.process(two, kCamera, out);
+  ASSERT_EQ(out.users.size(), 2u);
+  cv::Mat1w one = wall.clone();
+  one(cv::Rect(60, 30, 30, 60)).setTo(1500);  // the person, rows 30-89
+  one.row(90).setTo(0);                        // a shadow's row
+  one(cv::Rect(65, 91, 10, 9)).setTo(1500);    // below it: the part, listed first
+  seg.process(one, kCamera, out);
+  ASSERT_EQ(out.users.size(), 1u);
+  EXPECT_EQ(out.users[0].contour, 1) << "the part's outline comes first (the case this test is about)";
+  EXPECT_GT(cv::countNonZero(out.user_mask(cv::Rect(65, 92, 10, 7))), 30) << "the part is attached";
+}
+
 TEST(Segmentation, TheGrowThresholdAlsoGrowsFromAPartAttachedToTheUser) {
   // A foot cut off the leg by a row without readings (a shadow) is a part
   // attached to the user, and all of it is the user's (it reaches beyond the

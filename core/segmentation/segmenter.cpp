@@ -385,7 +385,9 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, const 
   const int gap = gapFor(out.foreground.cols);
   const cv::Rect reach(user.box.x - gap, user.box.y - gap, user.box.width + 2 * gap, user.box.height + 2 * gap);
   std::uint8_t label = 0;
-  for (int c = 0; c < kMaxUsers; ++c)
+  // This frame's candidates come first in the table; entries after them are
+  // stale (an earlier frame's) and may name the same contour index.
+  for (int c = 0; c < kMaxUsers && label == 0; ++c)
     if (candidates_[static_cast<std::size_t>(c)].contour == user.contour) label = static_cast<std::uint8_t>(c + 1);
   const std::size_t outline_stride = std::max<std::size_t>(1, outline.size() / 400);
   for (std::size_t i = 0; i < out.contours.size(); ++i) {
