@@ -36,6 +36,7 @@ add_library(opensf_core STATIC
   segmentation/segmenter_without_background.cpp
   features/geodesic_map.cpp
   features/feature_detector.cpp
+  features/protrusion_finder.cpp
   features/hungarian.cpp
   features/feature_tracker.cpp
   fitting/skeleton_model.cpp

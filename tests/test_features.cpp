@@ -1,5 +1,6 @@
 // Iso-patches and feature points: hand-made bodies with known extrema, and
 // the real Kinect frames with hand-checked head and hand regions.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,7 +13,9 @@
 #include "core/features/geodesic_map.h"
 #include "core/io/depth_png.h"
 #include "core/params/param_table.h"
+#include "core/eval/feature_scoring.h"
 #include "core/pipeline/pipeline.h"
+#include "core/sources/source_factory.h"
 #include "tests/test_support.h"
 
 namespace opensf {
@@ -95,6 +98,89 @@ TEST(Features, NearbyLowerFeatureIsSuppressed) {
     }
 }
 
+// A slab of a body at 2.5 m with a forearm lying across its chest, 15 cm in
+// front of it (the graph joins it to the chest across the step): its end is
+// no geodesic extremum, but it is a protrusion's tip.
+cv::Mat1w slabWithForearm(cv::Rect& forearm) {
+  cv::Mat1w depth(120, 160, std::uint16_t{0});
+  depth(cv::Rect(55, 8, 50, 104)).setTo(2500);  // the body, 0.85 x 1.8 m
+  forearm = cv::Rect(62, 30, 30, 8);              // 0.5 x 0.14 m, 0.4-0.5 m above the centre
+  depth(forearm).setTo(2410);  // 9 cm: within geodesic.max_z_dist, the graph takes the short cut
+  return depth;
+}
+
+bool featureNear(const FeatureSet& features, cv::Point2f pixel, float radius_px) {
+  return std::any_of(features.points.begin(), features.points.end(),
+                     [&](const FeaturePoint& f) { return cv::norm(f.pixel - pixel) < radius_px; });
+}
+
+TEST(Features, AForearmOnTheChestIsAProtrusionTip) {
+  cv::Rect forearm;
+  const cv::Mat1w depth = slabWithForearm(forearm);
+  const auto camera = CameraIntrinsics::kinectV1(160, 120);
+  FeatureParams on;
+  on.protrusions = true;
+  const Detected without = detect(depth, camera, {}, {});
+  const Detected with = detect(depth, camera, {}, on);
+  // The forearm's far end (from the bridge) is on one of its short sides.
+  const cv::Point2f left(static_cast<float>(forearm.x), static_cast<float>(forearm.y + forearm.height / 2));
+  const cv::Point2f right(static_cast<float>(forearm.br().x - 1), left.y);
+  EXPECT_FALSE(featureNear(without.features, left, 6) || featureNear(without.features, right, 6))
+      << "the extrema alone find the forearm (this test is then about nothing)";
+  ASSERT_TRUE(featureNear(with.features, left, 6) || featureNear(with.features, right, 6));
+  int protrusion_points = 0;
+  for (const auto& f : with.features.points) {
+    if (f.source != FeatureSource::Protrusion) continue;
+    ++protrusion_points;
+    EXPECT_TRUE(forearm.contains(cv::Point(f.pixel))) << "a protrusion point off the forearm at " << f.pixel;
+    EXPECT_GE(f.geodesic, 0.3f);
+    ASSERT_GT(f.path_length, 1);
+    EXPECT_EQ(with.features.paths[static_cast<std::size_t>(f.path_begin)], f.working);
+  }
+  EXPECT_GE(protrusion_points, 1);
+  EXPECT_LE(protrusion_points, 2);  // its two ends at most
+  // The extrema are the same with or without (a protrusion point is added, never replaces).
+  for (const auto& f : without.features.points) EXPECT_TRUE(featureNear(with.features, f.pixel, 0.5f));
+}
+
+TEST(Features, AFlatBodyHasNoProtrusions) {
+  // The same slab without the forearm, and the plus-shaped body: nothing in
+  // front of anything, so no protrusion point.
+  cv::Rect forearm;
+  cv::Mat1w slab = slabWithForearm(forearm);
+  slab(forearm).setTo(2500);
+  FeatureParams on;
+  on.protrusions = true;
+  for (const cv::Mat1w& depth : {slab, plusBody()}) {
+    const Detected d = detect(depth, CameraIntrinsics::kinectV1(160, 120), {}, on);
+    for (const auto& f : d.features.points) EXPECT_EQ(f.source, FeatureSource::Extremum) << f.pixel;
+  }
+}
+
+// synthetic:cross_arms holds the forearms crossed on the chest from about
+// frame 120 to 185: without protrusions the hands had a feature within 10 cm
+// in 38% of the frames after the entrance; both hands need one in most.
+TEST(Features, CrossedArmsHandsGetAFeature) {
+  ParamSet params;
+  params.features.protrusions = true;
+  auto source = openSource("synthetic:cross_arms", params);
+  Pipeline pipeline(params, source->info().intrinsics);
+  FeatureScorer scorer;
+  Frame frame;
+  FrameResult r;
+  while (source->read(frame) && frame.index <= 185) {
+    pipeline.process(frame, r);
+    if (r.index >= 130) scorer.add(r.index, r.features, r.tracks, *r.truth);
+  }
+  const FeatureEvalSummary e = scorer.summary();
+  for (const auto& s : e.extremities) {
+    if (s.name != "left_hand_tip" && s.name != "right_hand_tip") continue;
+    SCOPED_TRACE(s.name);
+    EXPECT_GT(s.visible, 50);
+    EXPECT_GT(s.withinRate(), 0.8);
+  }
+}
+
 // ---- Real frames ---------------------------------------------------------
 
 // Hand-checked regions (640x480 pixels), from looking at each frame rendered
@@ -140,10 +226,12 @@ void render(const cv::Mat1w& depth, const FrameResult& r, const FrameTruth& trut
 TEST(Features, RealFramesHaveHeadAndBothHands) {
   OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
   const char* render_dir = std::getenv("OPENSF_RENDER_DIR");  // set it to look at the frames
+  for (const bool protrusions : {false, true})  // the default, and with the protrusions' points
   for (const FrameTruth& truth : kSkeltrack) {
-    SCOPED_TRACE(truth.file);
+    SCOPED_TRACE(std::string(truth.file) + (protrusions ? " with protrusions" : ""));
     const cv::Mat1w depth = readDepthPng(dir / truth.file);
     ParamSet params;
+    params.features.protrusions = protrusions;
     if (const char* set = std::getenv("OPENSF_TEST_SET")) ParamTable(params).setFromText(set);  // experiments
     Pipeline pipeline(params, CameraIntrinsics::kinectV1(depth.cols, depth.rows));
     // The frames are background-removed: an empty first frame is the
@@ -156,7 +244,8 @@ TEST(Features, RealFramesHaveHeadAndBothHands) {
     frame.depth = depth;
     frame.index = 1;
     pipeline.process(frame, r);
-    if (render_dir) render(depth, r, truth, std::filesystem::path(render_dir) / truth.file);
+    if (render_dir)
+      render(depth, r, truth, std::filesystem::path(render_dir) / ((protrusions ? "protrusions-" : "") + std::string(truth.file)));
     ASSERT_TRUE(r.features.has_torso);
     int spurious = 0;
     bool head = false, left = false, right = false;

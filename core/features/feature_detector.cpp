@@ -31,6 +31,55 @@ cv::Point FeatureDetector::climb(const GeodesicMap& map, cv::Point start) const 
   }
 }
 
+bool FeatureDetector::nearBorder(const GeodesicMap& map, cv::Point p) const {
+  const int margin = params_.border_margin;
+  if (margin <= 0) return false;
+  const int u = p.x * map.step, v = p.y * map.step;
+  return u < margin || v < margin || u >= map.width * map.step - margin || v >= map.height * map.step - margin;
+}
+
+void FeatureDetector::addProtrusions(const GeodesicMap& map, FeatureSet& out) {
+  // A hand on the chest is no extremum (the graph's short cut); it is a
+  // protrusion's tip. Tips an extremum already serves add nothing, nor do
+  // tips whose protrusion a farther feature's way to the centre crosses near
+  // them (the chin in front of the neck, on the head's path), as for the
+  // extrema; a path only passing beside the protrusion does not count.
+  protrusions_.find(map, params_, protrusion_tips_);
+  const auto merge = static_cast<float>(params_.protrusion_merge_radius);
+  const float on_path = static_cast<float>(params_.suppress_radius) * 0.5f;
+  const std::size_t extrema = out.points.size();
+  for (const cv::Point p : protrusion_tips_) {
+    if (nearBorder(map, p)) continue;
+    const Eigen::Vector3f position = map.pointAt(p.x, p.y);
+    const float geodesic = map.distanceAt(p.x, p.y);
+    const int component = protrusions_.component()(p.y, p.x);
+    const bool served = std::any_of(out.points.begin(), out.points.begin() + static_cast<std::ptrdiff_t>(extrema),
+                                    [&](const FeaturePoint& f) { return (f.position - position).norm() < merge; });
+    if (served) continue;
+    const bool on_a_path = std::any_of(out.points.begin(), out.points.end(), [&](const FeaturePoint& f) {
+      if (!(f.geodesic > geodesic)) return false;
+      for (int k = 0; k < f.path_length; ++k) {
+        const cv::Point q = path_points_[static_cast<std::size_t>(f.path_begin + k)];
+        if (protrusions_.component()(q.y, q.x) == component && map.distanceAt(q.x, q.y) > 0.5f * geodesic &&
+            (map.pointAt(q.x, q.y) - position).norm() < on_path)
+          return true;
+      }
+      return false;
+    });
+    if (on_a_path) continue;
+    FeaturePoint f;
+    f.working = p;
+    f.pixel = {static_cast<float>(p.x * map.step), static_cast<float>(p.y * map.step)};
+    f.position = position;
+    f.geodesic = geodesic;
+    f.source = FeatureSource::Protrusion;
+    f.path_begin = static_cast<int>(path_points_.size());
+    map.pathToSource(p.x, p.y, path_points_);
+    f.path_length = static_cast<int>(path_points_.size()) - f.path_begin;
+    out.points.push_back(f);
+  }
+}
+
 void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   out.has_torso = false;
   out.points.clear();
@@ -139,12 +188,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
       if (map.distanceAt(p.x, p.y) < 0) continue;
     }
     p = climb(map, p);
-    const int margin = params_.border_margin;
-    if (margin > 0) {
-      const int u = p.x * map.step, v = p.y * map.step;
-      if (u < margin || v < margin || u >= map.width * map.step - margin || v >= map.height * map.step - margin)
-        continue;
-    }
+    if (nearBorder(map, p)) continue;
     const bool duplicate = std::any_of(candidates_.begin(), candidates_.end(),
                                        [&](const FeaturePoint& f) { return f.working == p; });
     if (duplicate) continue;
@@ -185,6 +229,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
     }
     if (!suppressed) out.points.push_back(a);
   }
+  if (params_.protrusions) addProtrusions(map, out);
   std::sort(out.points.begin(), out.points.end(), [](const FeaturePoint& a, const FeaturePoint& b) {
     if (a.geodesic != b.geodesic) return a.geodesic > b.geodesic;
     return a.working.y != b.working.y ? a.working.y < b.working.y : a.working.x < b.working.x;

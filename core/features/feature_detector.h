@@ -13,8 +13,15 @@
 
 #include "core/features/feature_params.h"
 #include "core/features/geodesic_map.h"
+#include "core/features/protrusion_finder.h"
 
 namespace opensf {
+
+// Where a feature point came from.
+enum class FeatureSource {
+  Extremum,    // a local maximum of the geodesic map (an iso-patch's tip)
+  Protrusion,  // a protrusion's tip (ProtrusionFinder): a hand in front of the body
+};
 
 struct FeaturePoint {
   cv::Point2f pixel;          // input image pixel
@@ -23,6 +30,7 @@ struct FeaturePoint {
   float geodesic = 0;         // metres from the centre along the body
   int path_begin = 0;         // into FeatureSet::paths: working pixels, feature first, centre last
   int path_length = 0;
+  FeatureSource source = FeatureSource::Extremum;
 };
 
 struct FeatureSet {
@@ -48,6 +56,8 @@ class FeatureDetector {
 
  private:
   cv::Point climb(const GeodesicMap& map, cv::Point start) const;
+  bool nearBorder(const GeodesicMap& map, cv::Point working) const;
+  void addProtrusions(const GeodesicMap& map, FeatureSet& out);
 
   Params params_;
   cv::Mat1f resized_;
@@ -64,6 +74,8 @@ class FeatureDetector {
   std::vector<Tip> tips_;
   std::vector<FeaturePoint> candidates_;
   std::vector<cv::Point> path_points_;
+  ProtrusionFinder protrusions_;
+  std::vector<cv::Point> protrusion_tips_;
 };
 
 }  // namespace opensf

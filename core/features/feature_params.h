@@ -40,6 +40,11 @@ struct FeatureParams {
   double iso_patch_width = 0.2;
   double suppress_radius = 0.2;
   int border_margin = 4;
+  bool protrusions = false;
+  double protrusion_window = 0.25;
+  double protrusion_margin = 0.08;
+  double protrusion_min_geodesic = 0.3;
+  double protrusion_merge_radius = 0.15;
 
   void visit(const ParamVisitor& v) {
     v({.key = "features.iso_patch_resizing", .label = "Iso-patch resizing", .unit = "px",
@@ -62,6 +67,32 @@ struct FeatureParams {
               "silhouette, the body does not end (0 = keep them).",
        .min = 0, .max = 50, .step = 1},
       &border_margin);
+    v({.key = "features.protrusions", .label = "Protrusions",
+       .doc = "Also take the tips of parts clearly in front of the body around them (a hand on the "
+              "chest or against the hip, where the geodesic map takes a short cut and has no "
+              "extremum) as feature points, where no extremum lies near.",
+       },
+      &protrusions);
+    v({.key = "features.protrusion_window", .label = "Protrusion window", .unit = "m",
+       .doc = "Width of the square (at the torso's depth) over which the surface behind a part is "
+              "found; parts narrower than this in every direction can be protrusions.",
+       .min = 0.05, .max = 1.0, .step = 0.01},
+      &protrusion_window);
+    v({.key = "features.protrusion_margin", .label = "Protrusion margin", .unit = "m",
+       .doc = "A protrusion is at least this much nearer the camera than the surface around it; "
+              "lower values take the noise of the depth for bumps.",
+       .min = 0.01, .max = 0.5, .step = 0.005},
+      &protrusion_margin);
+    v({.key = "features.protrusion_min_geodesic", .label = "Protrusion min geodesic", .unit = "m",
+       .doc = "A protrusion's tip lies at least this far from the centre along the body (a hand, "
+              "not a bump of the chest).",
+       .min = 0.0, .max = 2.0, .step = 0.01},
+      &protrusion_min_geodesic);
+    v({.key = "features.protrusion_merge_radius", .label = "Protrusion merge radius", .unit = "m",
+       .doc = "A protrusion's tip with a geodesic extremum within this 3D distance adds no feature "
+              "(the extremum is the same hand).",
+       .min = 0.0, .max = 1.0, .step = 0.01},
+      &protrusion_merge_radius);
   }
 };
 
