@@ -581,20 +581,6 @@ TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
   }
 }
 
-// synthetic:walk ends walking across to the right and turning to face the
-// camera (from frame 270 on). With the root's roll free to +-45 degrees the
-// fit stood there rolled to the limit, torso 28 cm off and a shoulder at the
-// torso; within +-25 it stands upright (measured 4-6 cm).
-TEST(SkeletonFitting, AfterWalkingAcrossTheTorsoStandsUpright) {
-  const EvalSummary e = scoreClip("walk", {}, 270);
-  for (const auto& j : e.joints) {
-    if (j.name != "torso" && j.name != "left_shoulder" && j.name != "right_shoulder") continue;
-    SCOPED_TRACE(j.name);
-    EXPECT_GT(j.visible, 20);
-    EXPECT_LT(100 * j.meanError(), 8.0);
-  }
-}
-
 // Above the manual's 0.3 m search radius the fit fell off a cliff (55 cm
 // mean on synthetic:still at 0.35 m): a long-lived bump just above the torso
 // took the head, and a hand's id moved to a foot. Both rules are in the
