@@ -22,6 +22,7 @@ add_executable(opensf_tests
   test_support.cpp
   test_synthetic.cpp
   test_fitting.cpp
+  test_nearest_body_points.cpp
   test_track_classifier.cpp
   test_eval.cpp
   test_faults.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <flann/flann.hpp>
 
@@ -17,21 +18,27 @@ PointIndex::~PointIndex() = default;
 PointIndex::PointIndex(PointIndex&&) noexcept = default;
 PointIndex& PointIndex::operator=(PointIndex&&) noexcept = default;
 
-void PointIndex::build(std::vector<float>&& xyz, int max_leaf_size) {
-  xyz_ = std::move(xyz);
-  count_ = static_cast<int>(xyz_.size() / 3);
-  impl_->tree.reset();
-  if (count_ == 0) return;
-  impl_->data = flann::Matrix<float>(xyz_.data(), count_, 3);
-  impl_->tree = std::make_unique<flann::KDTreeSingleIndex<flann::L2<float>>>(
-      impl_->data, flann::KDTreeSingleIndexParams(std::max(1, max_leaf_size)));
-  impl_->tree->buildIndex();
-}
-
 void PointIndex::clear() {
   impl_->tree.reset();
   xyz_.clear();
   count_ = 0;
+  searches_ = 0;
+}
+
+void PointIndex::finish(int max_leaf_size) {
+  impl_->tree.reset();
+  count_ = static_cast<int>(xyz_.size() / 3);
+  max_leaf_size_ = std::max(1, max_leaf_size);
+  searches_ = 0;
+}
+
+bool PointIndex::treeBuilt() const { return impl_->tree != nullptr; }
+
+void PointIndex::buildTree() {
+  impl_->data = flann::Matrix<float>(xyz_.data(), count_, 3);
+  impl_->tree = std::make_unique<flann::KDTreeSingleIndex<flann::L2<float>>>(
+      impl_->data, flann::KDTreeSingleIndexParams(max_leaf_size_));
+  impl_->tree->buildIndex();
 }
 
 int PointIndex::nearest(const Eigen::Vector3f& query, int k, std::vector<int>& indices) {
@@ -39,11 +46,41 @@ int PointIndex::nearest(const Eigen::Vector3f& query, int k, std::vector<int>& i
   indices.assign(k, -1);
   if (k == 0) return 0;
   dists_.assign(k, 0.f);
+  if (searches_ < kScanQueries && !impl_->tree) {
+    ++searches_;
+    return scanNearest(query, k, indices);
+  }
+  if (!impl_->tree) buildTree();
   float q[3] = {query.x(), query.y(), query.z()};
   flann::Matrix<float> query_matrix(q, 1, 3);
   flann::Matrix<int> index_matrix(indices.data(), 1, k);
   flann::Matrix<float> dist_matrix(dists_.data(), 1, k);
   impl_->tree->knnSearch(query_matrix, index_matrix, dist_matrix, k, flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED));
+  return k;
+}
+
+int PointIndex::scanNearest(const Eigen::Vector3f& query, int k, std::vector<int>& indices) {
+  // FLANN's exact search in index order: its squared L2 (the same float
+  // operations in the same order) and its k-nearest result set (sorted,
+  // nearest first; a point no nearer than the k-th is not taken).
+  const float qx = query.x(), qy = query.y(), qz = query.z();
+  float worst = std::numeric_limits<float>::max();
+  int found = 0;
+  const float* p = xyz_.data();
+  for (int i = 0; i < count_; ++i, p += 3) {
+    const float d0 = p[0] - qx, d1 = p[1] - qy, d2 = p[2] - qz;
+    const float dist = d0 * d0 + d1 * d1 + d2 * d2;
+    if (dist >= worst) continue;
+    if (found < k) ++found;
+    int at = found - 1;
+    for (; at > 0 && dists_[at - 1] > dist; --at) {
+      dists_[at] = dists_[at - 1];
+      indices[at] = indices[at - 1];
+    }
+    dists_[at] = dist;
+    indices[at] = i;
+    if (found == k) worst = dists_[k - 1];
+  }
   return k;
 }
 
@@ -61,29 +98,28 @@ void NearestBodyPoints::setCloud(const cv::Mat1w& depth, const cv::Mat1b& user_m
 PointIndex& NearestBodyPoints::cloud() {
   if (cloud_built_) return cloud_;
   cloud_built_ = true;
-  std::vector<float> xyz;
+  cloud_.clear();
   const int step = cloud_step_;
   if (depth_ && user_mask_ && !depth_->empty() && !user_mask_->empty()) {
     const cv::Mat1w& depth = *depth_;
     const cv::Mat1b& user_mask = *user_mask_;
-    xyz.reserve(3 * (user_mask.rows / step + 1) * (user_mask.cols / step + 1) / 4);
     for (int y = 0; y < user_mask.rows; y += step) {
       const auto* m = user_mask.ptr<std::uint8_t>(y);
       const auto* d = depth.ptr<std::uint16_t>(y);
       for (int x = 0; x < user_mask.cols; x += step) {
         if (!m[x] || !d[x]) continue;
-        const Eigen::Vector3f p = camera_->backProject(static_cast<float>(x), static_cast<float>(y), d[x] * 0.001f);
-        xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+        cloud_.add(camera_->backProject(static_cast<float>(x), static_cast<float>(y), d[x] * 0.001f));
       }
     }
   }
-  cloud_.build(std::move(xyz), params_.depth_max_leaf_size);
+  cloud_.finish(params_.depth_max_leaf_size);
   return cloud_;
 }
 
 void NearestBodyPoints::buildPath(int slot, const FeatureSet& features, int feature, const GeodesicMap& map) {
   if (slot >= static_cast<int>(paths_.size())) paths_.resize(slot + 1);
-  std::vector<float> xyz;
+  PointIndex& path = paths_[slot];
+  path.clear();
   if (feature >= 0 && feature < static_cast<int>(features.points.size())) {
     const FeaturePoint& f = features.points[feature];
     // The path runs feature first, centre last: keep the part nearest the feature.
@@ -94,10 +130,10 @@ void NearestBodyPoints::buildPath(int slot, const FeatureSet& features, int feat
       const cv::Point w = features.paths[f.path_begin + i];
       const Eigen::Vector3f p = map.pointAt(w.x, w.y);
       if (p.z() <= 0) continue;
-      xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+      path.add(p);
     }
   }
-  paths_[slot].build(std::move(xyz), params_.geo_max_leaf_size);
+  path.finish(params_.geo_max_leaf_size);
 }
 
 bool NearestBodyPoints::meanNearest(PointIndex& index, const Eigen::Vector3f& query, Eigen::Vector3f& mean) {

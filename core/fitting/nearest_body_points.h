@@ -3,8 +3,16 @@
 // cloud (every fitting.nn_depth_step-th pixel of the mask) and the geodesic
 // path of each classified feature (every fitting.nn_geo_step-th pixel, the
 // part nearest the feature after fitting.nn_geo_cutoff_factor cuts off the
-// part toward the centre). Exact search (single KD-tree), so results are
-// deterministic.
+// part toward the centre). Exact search, so results are deterministic.
+//
+// Most frames ask an index a handful of questions (about five for the cloud,
+// a few per path), and a FLANN build costs as much as some forty scans of
+// its points (and allocates two vectors per tree node): so the first
+// kScanQueries searches of a point set scan it, and the KD-tree is built
+// only for an index asked more often. Both give the exact k nearest points
+// (the same FLANN result-set rule: nearest first, a tie at the k-th distance
+// keeps the point found first), and the point buffers keep their capacity
+// from frame to frame.
 #include <memory>
 #include <vector>
 
@@ -24,8 +32,14 @@ class PointIndex {
   PointIndex(PointIndex&&) noexcept;
   PointIndex& operator=(PointIndex&&) noexcept;
 
-  void build(std::vector<float>&& xyz, int max_leaf_size);  // xyz packed, 3 per point
+  // A new point set: clear(), add() each point, then finish(). The buffer
+  // keeps its capacity; the tree is built on demand, with `max_leaf_size`.
   void clear();
+  void add(const Eigen::Vector3f& p) { xyz_.insert(xyz_.end(), {p.x(), p.y(), p.z()}); }
+  void finish(int max_leaf_size);
+  // Searches answered by a scan before the KD-tree is built.
+  static constexpr int kScanQueries = 32;
+  bool treeBuilt() const;
   bool empty() const { return count_ == 0; }
   int count() const { return count_; }
   Eigen::Vector3f point(int i) const { return {xyz_[3 * i], xyz_[3 * i + 1], xyz_[3 * i + 2]}; }
@@ -33,10 +47,15 @@ class PointIndex {
   int nearest(const Eigen::Vector3f& query, int k, std::vector<int>& indices);
 
  private:
+  int scanNearest(const Eigen::Vector3f& query, int k, std::vector<int>& indices);
+  void buildTree();
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<float> xyz_;
   int count_ = 0;
+  int max_leaf_size_ = 15;
+  int searches_ = 0;  // since clear()
   std::vector<float> dists_;
 };
 
@@ -53,10 +72,9 @@ class NearestBodyPoints {
   static constexpr int kNeighbours = 5;
 
   void setParams(const NearestBodyParams& params) { params_ = params; }
-  // This frame's user. The cloud's KD-tree is built on the first query only:
-  // most frames never ask (every joint has its feature, path or surface
-  // pixel), and the build was a fifth of the fitting's time. The images must
-  // outlive the frame's queries.
+  // This frame's user. The cloud is made on the first query only: most
+  // frames never ask (every joint has its feature, path or surface pixel).
+  // The images must outlive the frame's queries.
   // `user_pixels` sets the sampling: every fitting.nn_depth_step-th pixel,
   // sparser for a user so near the camera that the cloud would pass
   // kMaxCloudPoints (the build's cost grows with it; 5 nearest points
