@@ -1,4 +1,5 @@
 // The geodesic distance map on hand-made bodies with known distances.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -6,6 +7,7 @@
 
 #include "core/features/geodesic_map.h"
 #include "core/io/depth_png.h"
+#include "core/segmentation/segmenter.h"
 #include "tests/test_support.h"
 
 namespace opensf {
@@ -110,6 +112,44 @@ TEST(Geodesic, HeapAndBucketQueuesAgree) {
   GeodesicMapper(buckets).process(depth, mask, {260, 290}, camera, b);
   ASSERT_EQ(a.reached_pixels, b.reached_pixels);
   EXPECT_LT(cv::norm(a.distance(), b.distance(), cv::NORM_INF), 1e-4);
+}
+
+bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && a.isContinuous() && b.isContinuous() &&
+         std::equal(a.datastart, a.dataend, b.datastart);
+}
+
+TEST(Geodesic, TheUsersBoxGivesTheWholeMasksMap) {
+  // The pipeline passes the segmenter's user_box; the map must be the one
+  // the whole mask gives, byte for byte.
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  const auto camera = CameraIntrinsics::kinectV1(640, 480);
+  int with_user = 0;
+  for (const char* name : {"depth-data-1028894671.png", "depth-data-1045879925.png", "depth-data-1058893191.png",
+                           "depth-data-1070905432.png", "depth-data-1166565565.png", "depth-data-1399145206.png"}) {
+    SCOPED_TRACE(name);
+    const cv::Mat1w depth = readDepthPng(dir / name);
+    Segmenter segmenter{Segmenter::Params{}};
+    UserSegment segment;
+    segmenter.process(cv::Mat1w(depth.size(), std::uint16_t{0}), camera, segment);  // background-removed frames
+    segmenter.process(depth, camera, segment);
+    with_user += segment.user_id != 0;
+    GeodesicMapper mapper;
+    GeodesicMap whole, boxed;
+    mapper.process(depth, segment.user_mask, segment.centroid, camera, whole);
+    mapper.process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, boxed);
+    EXPECT_EQ(cv::countNonZero(segment.user_mask(segment.user_box)), cv::countNonZero(segment.user_mask));
+    EXPECT_EQ(whole.source, boxed.source);
+    EXPECT_EQ(whole.body_pixels, boxed.body_pixels);
+    EXPECT_EQ(whole.reached_pixels, boxed.reached_pixels);
+    EXPECT_EQ(whole.island_pixels, boxed.island_pixels);
+    EXPECT_EQ(whole.max_distance, boxed.max_distance);
+    EXPECT_TRUE(sameBytes(whole.distance_padded, boxed.distance_padded));
+    EXPECT_TRUE(sameBytes(whole.predecessor_padded, boxed.predecessor_padded));
+    EXPECT_TRUE(sameBytes(whole.points_padded, boxed.points_padded));
+    EXPECT_TRUE(sameBytes(whole.islands, boxed.islands));
+  }
+  EXPECT_GE(with_user, 5);
 }
 
 TEST(Geodesic, EmptyInputsGiveAnEmptyMap) {

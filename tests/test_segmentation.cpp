@@ -177,6 +177,39 @@ TEST(Segmentation, SaveRestoreGivesTheSameFrame) {
   EXPECT_EQ(cv::norm(a.user_map, b.user_map, cv::NORM_INF), 0);
 }
 
+TEST(Segmentation, AReusedOutputHoldsOnlyThisFramesUser) {
+  // The segmenter clears only where it wrote into the output last frame:
+  // the person moving across the frame, through one output or a fresh one
+  // each frame, and through a copy of the segmenter that did not write it.
+  Segmenter seg(params());
+  UserSegment reused;
+  seg.process(cv::Mat1w(kH, kW, std::uint16_t{3000}), kCamera, reused);
+  for (const int x : {10, 120, 60, 10}) {
+    SCOPED_TRACE(x);
+    Segmenter copy = seg;
+    UserSegment fresh, through_copy = reused;  // through_copy shares reused's buffers
+    seg.process(scene(x), kCamera, reused);
+    copy.process(scene(x), kCamera, fresh);
+    ASSERT_NE(reused.user_id, 0);
+    EXPECT_EQ(cv::norm(reused.user_map, fresh.user_map, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(reused.user_mask, fresh.user_mask, cv::NORM_INF), 0);
+    EXPECT_GT(cv::countNonZero(reused.user_mask), 25 * 55);  // (the erosion takes the edges)
+    EXPECT_EQ(cv::countNonZero(reused.user_mask(reused.user_box)), cv::countNonZero(reused.user_mask));
+    // The copy writes this frame's user into the buffers seg wrote last.
+    Segmenter other = seg;
+    seg.process(scene((x + 70) % 130), kCamera, reused);
+    other.process(scene(x), kCamera, through_copy);
+    EXPECT_EQ(cv::norm(through_copy.user_mask, fresh.user_mask, cv::NORM_INF), 0);
+    seg.process(scene(x), kCamera, reused);
+  }
+  // Nobody: the mask is clear.
+  seg.process(cv::Mat1w(kH, kW, std::uint16_t{3000}), kCamera, reused);
+  EXPECT_EQ(reused.user_id, 0);
+  EXPECT_EQ(cv::countNonZero(reused.user_mask), 0);
+  EXPECT_EQ(cv::countNonZero(reused.user_map), 0);
+  EXPECT_TRUE(reused.user_box.empty());
+}
+
 // A level camera 1.0 m above the floor looking at a wall 3.5 m away, a
 // 0.3 x 1.7 m "person" standing on the floor 2.5 m away (kinectV1 160x120).
 struct Room {

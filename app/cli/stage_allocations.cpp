@@ -23,7 +23,7 @@ std::array<std::uint64_t, 4> StageAllocations::process(const cv::Mat1w& depth) {
   };
   segmenter_.process(depth, camera_, segment_);
   lap(0);
-  geodesic_.process(depth, segment_.user_mask, segment_.centroid, camera_, map_);
+  geodesic_.process(depth, segment_.user_mask, segment_.user_box, segment_.centroid, camera_, map_);
   lap(1);
   detector_.process(map_, features_);
   lap(2);

@@ -41,8 +41,8 @@ void GeodesicMap::pathToSource(int x, int y, std::vector<cv::Point>& path) const
   }
 }
 
-void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Point2f centroid,
-                             const CameraIntrinsics& camera, GeodesicMap& out) {
+void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Rect mask_box,
+                             cv::Point2f centroid, const CameraIntrinsics& camera, GeodesicMap& out) {
   out.source = {-1, -1};
   out.max_distance = 0;
   out.body_pixels = out.reached_pixels = out.island_pixels = 0;
@@ -87,11 +87,29 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   const float cu = centroid.x / static_cast<float>(step), cv_ = centroid.y / static_cast<float>(step);
   float best = std::numeric_limits<float>::max();
   int source = -1;
+  // The cells whose input pixel lies in the mask's box, [x0, x1) x [y0, y1);
+  // every other cell is off the body.
+  const cv::Rect box = mask_box & cv::Rect(0, 0, depth.cols, depth.rows);
+  const auto firstCell = [&](int pixel) { return (pixel + step - 1) / step; };
+  const int x0 = box.empty() ? 0 : firstCell(box.x), x1 = box.empty() ? 0 : std::min(w, firstCell(box.x + box.width));
+  const int y0 = box.empty() ? 0 : firstCell(box.y), y1 = box.empty() ? 0 : std::min(h, firstCell(box.y + box.height));
+  const auto offBody = [&](int y, int from, int to) {
+    if (from >= to) return;
+    const int i = (y + 1) * stride + from + 1;
+    std::fill(pts + i, pts + i + (to - from), cv::Vec3f(0, 0, 0));
+    std::fill(dist + i, dist + i + (to - from), -1.0f);
+  };
   for (int y = 0; y < h; ++y) {
+    if (y < y0 || y >= y1) {
+      offBody(y, 0, w);
+      continue;
+    }
+    offBody(y, 0, x0);
+    offBody(y, x1, w);
     const auto* d = depth.ptr<std::uint16_t>(y * step);
     const auto* m = user_mask.ptr<std::uint8_t>(y * step);
     const float ry = rays_.ry(y);
-    for (int x = 0; x < w; ++x) {
+    for (int x = x0; x < x1; ++x) {
       const int u = x * step;
       const int i = (y + 1) * stride + x + 1;
       if (!m[u] || d[u] == 0) {
@@ -120,10 +138,12 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   }
   // Body pixels the source cannot reach over gated edges are islands; the
   // reached ones are counted on the way (bridging below counts again).
-  for (int y = 0; y < h; ++y) {
+  // Outside the box nothing is on the body.
+  fillMat(out.islands, std::uint8_t{0});
+  for (int y = y0; y < y1; ++y) {
     auto* island = out.islands.ptr<std::uint8_t>(y);
     float* row = dist + (y + 1) * stride + 1;
-    for (int x = 0; x < w; ++x) {
+    for (int x = x0; x < x1; ++x) {
       const bool unreached = std::isinf(row[x]);
       island[x] = unreached ? 255 : 0;
       out.island_pixels += unreached;
@@ -139,9 +159,9 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   out.max_distance = 0;
 
   // Still unreached: no distance ("none", -1).
-  for (int y = 0; y < h; ++y) {
+  for (int y = y0; y < y1; ++y) {
     float* row = dist + (y + 1) * stride + 1;
-    for (int x = 0; x < w; ++x) {
+    for (int x = x0; x < x1; ++x) {
       if (row[x] < 0) continue;
       if (std::isinf(row[x])) {
         row[x] = -1;

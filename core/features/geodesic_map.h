@@ -73,6 +73,12 @@ class GeodesicMapper {
   // mask's 2D centroid (input pixels). Dijkstra starts at the body pixel
   // nearest to it (the centroid itself may be off the body).
   void process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Point2f centroid,
+               const CameraIntrinsics& camera, GeodesicMap& out) {
+    process(depth, user_mask, cv::Rect(0, 0, user_mask.cols, user_mask.rows), centroid, camera, out);
+  }
+  // The same, told that the mask is zero outside `mask_box` (input pixels;
+  // UserSegment::user_box): only the grid cells inside it are looked at.
+  void process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Rect mask_box, cv::Point2f centroid,
                const CameraIntrinsics& camera, GeodesicMap& out);
 
  private:

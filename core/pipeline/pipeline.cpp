@@ -83,7 +83,8 @@ void Pipeline::process(const Frame& frame, FrameResult& result) {
   result.times.segmentation_ms = millisecondsSince(t);
 
   t = Clock::now();
-  geodesic_.process(frame.depth, result.segment.user_mask, result.segment.centroid, camera_, result.geodesic);
+  geodesic_.process(frame.depth, result.segment.user_mask, result.segment.user_box, result.segment.centroid, camera_,
+                    result.geodesic);
   result.times.geodesic_ms = millisecondsSince(t);
 
   t = Clock::now();

@@ -119,6 +119,13 @@ void clearRect(cv::Mat1b& m, cv::Rect rect) {
 
 }  // namespace
 
+void Segmenter::clearOutput(cv::Mat1b& image, const Written& written) {
+  if (image.data == written.buffer.data && image.size() == written.buffer.size() && image.step == written.buffer.step)
+    clearRect(image, written.area);
+  else
+    fillMat(image, std::uint8_t{0});
+}
+
 int Segmenter::gapFor(int width) { return std::max(4, width / 50); }
 
 SegmenterState SegmenterState::clone() const {
@@ -414,6 +421,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   out.user_id = 0;
   out.user_pixels = 0;
   out.centroid = {0, 0};
+  out.user_box = {};
   out.floor = {};
   if (depth.empty()) {
     out.contours.clear();
@@ -589,8 +597,8 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
-  fillMat(out.user_map, std::uint8_t{0});
-  fillMat(out.user_mask, std::uint8_t{0});
+  clearOutput(out.user_map, written_map_);
+  clearOutput(out.user_mask, written_mask_);
   out.points.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));  // once: then never grows
   for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
@@ -623,6 +631,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     }
   }
   out.user_pixels = static_cast<int>(out.points.size());
+  // Both are zero outside `area` (n == 0: everywhere).
+  written_map_.buffer = out.user_map;
+  written_mask_.buffer = out.user_mask;
+  written_map_.area = written_mask_.area = n > 0 ? area : cv::Rect();
+  if (out.user_id != 0) out.user_box = written_mask_.area;
   // The map is zero outside `area`: copy that, clear the rest of what the
   // last copy wrote (the same as copying the whole map, 300 KB less traffic).
   if (previous_map_.size() != depth.size()) {

@@ -38,6 +38,7 @@ struct UserSegment {
   int user_id = 0;       // the tracked user's id, 0 = nobody
   int user_pixels = 0;
   cv::Point2f centroid{0, 0};       // 2D centroid of the user mask (pixels)
+  cv::Rect user_box;                // the user mask is zero outside it (a bound, not the tight box)
   std::vector<Eigen::Vector3f> points;  // the user's point cloud, metres
   FloorPlane floor;
 };
@@ -91,6 +92,25 @@ class Segmenter {
   // How near a shadow-cut part must be to the user's outline to belong to it (pixels).
   static int gapFor(int width);
 
+  // An output image as this segmenter last wrote it: the buffer (held, so a
+  // buffer at the same address is that one, not a new one malloc put there)
+  // and the box outside of which it is zero. A copy of the segmenter did not
+  // write it, so a copy forgets. Like every output buffer it belongs to the
+  // segmenter until the next process(): nobody else writes into it.
+  struct Written {
+    cv::Mat1b buffer;
+    cv::Rect area;
+    Written() = default;
+    Written(const Written&) {}
+    Written& operator=(const Written&) {
+      buffer.release();
+      area = {};
+      return *this;
+    }
+  };
+  // Zeroes `image`: only the written area when it is the written buffer.
+  static void clearOutput(cv::Mat1b& image, const Written& written);
+
   Params params_;
   BackgroundModel background_;
   RayTable rays_;
@@ -104,6 +124,7 @@ class Segmenter {
   cv::Rect labels_dirty_;  // where labels_ may be non-zero
   cv::Mat1b previous_map_;
   cv::Rect previous_dirty_;  // where previous_map_ may be non-zero
+  Written written_map_, written_mask_;  // out.user_map and out.user_mask: 600 KB a frame less to clear
   cv::Mat kernel_;
   int next_id_ = 1;
   int previous_user_id_ = 0;

@@ -107,7 +107,7 @@ void geodesicBench(benchmark::State& state, GeodesicQueue queue) {
   const auto& pre = prepared(defaults());
   runStage(state, [&](std::size_t k) {
     const auto& r = pre.results[k];
-    mapper.process(r.depth, r.segment.user_mask, r.segment.centroid, kCamera, map);
+    mapper.process(r.depth, r.segment.user_mask, r.segment.user_box, r.segment.centroid, kCamera, map);
   });
 }
 void BM_GeodesicBuckets(benchmark::State& state) { geodesicBench(state, GeodesicQueue::Buckets); }
@@ -148,7 +148,7 @@ void BM_SegmentationToTracking(benchmark::State& state) {
   runStage(state, [&](std::size_t k) {
     const cv::Mat1w& depth = realFrames()[k];
     seg.process(depth, kCamera, segment);
-    mapper.process(depth, segment.user_mask, segment.centroid, kCamera, map);
+    mapper.process(depth, segment.user_mask, segment.user_box, segment.centroid, kCamera, map);
     detector.process(map, features);
     tracker.process(features, kCamera, tracks);
   });
