@@ -109,6 +109,36 @@ inline void backProjectRun(const std::uint16_t* d, const float* rx, float ry, in
   }
 }
 
+// The pixels of [u, stop) of a depth row with a reading: how many (added to
+// `count`) and the sum of their u (added to `sum_u`). Integers, so eight at
+// a time gives the same sums.
+inline void countReadings(const std::uint16_t* d, int u, int stop, int& count, long long& sum_u) {
+  int k = u;
+#if CV_SIMD128
+  if (stop - k >= 16) {
+    const cv::v_uint16x8 zero = cv::v_setzero_u16();
+    const cv::v_uint32x4 eight = cv::v_setall_u32(8);
+    cv::v_uint32x4 counts = cv::v_setzero_u32(), sums = cv::v_setzero_u32();
+    cv::v_uint32x4 lo_u(k, k + 1, k + 2, k + 3), hi_u(k + 4, k + 5, k + 6, k + 7);
+    for (; k + 8 <= stop; k += 8) {
+      cv::v_uint32x4 lo, hi;  // 0xFFFF where there is a reading, else 0
+      cv::v_expand(cv::v_load(d + k) != zero, lo, hi);
+      counts += cv::v_shr<15>(lo) + cv::v_shr<15>(hi);
+      sums += (lo_u & lo) + (hi_u & hi);  // u < 65536: the 16-bit mask keeps it whole
+      lo_u += eight;
+      hi_u += eight;
+    }
+    count += static_cast<int>(cv::v_reduce_sum(counts));
+    sum_u += cv::v_reduce_sum(sums);
+  }
+#endif
+  for (; k < stop; ++k) {
+    const int has = d[k] != 0;
+    count += has;
+    sum_u += has * k;
+  }
+}
+
 // Zeroes `rect` of `m` (a view: no allocation).
 void clearRect(cv::Mat1b& m, cv::Rect rect) {
   rect &= cv::Rect(0, 0, m.cols, m.rows);
@@ -193,13 +223,19 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
 #if CV_SIMD128
     // 16 pixels at a time: GCC does not vectorise the scalar loop below for
     // the baseline x86-64 target (no unsigned 16-bit compare in SSE2).
+    // Written as its negation, "no reading, or a background reading within
+    // the threshold", which SSE2 has few instructions for: OpenCV's u16
+    // subtraction saturates, so |d - b| - thr is 0 exactly when |d - b| <=
+    // thr (no unsigned compare needed), and a 0 / -1 mask packs to bytes in
+    // one signed pack.
     const cv::v_uint16x8 zero = cv::v_setzero_u16(), vthr = cv::v_setall_u16(thr);
-    const auto fore8 = [&](int at) {
+    const auto notFore8 = [&](int at) {
       const cv::v_uint16x8 dv = cv::v_load(d + at), bv = cv::v_load(b + at);
-      return (dv != zero) & ((bv == zero) | (cv::v_absdiff(dv, bv) > vthr));
+      const cv::v_uint16x8 over = ((dv - bv) | (bv - dv)) - vthr;
+      return cv::v_reinterpret_as_s16((dv == zero) | (~(bv == zero) & (over == zero)));
     };
     for (; u + 16 <= depth.cols; u += 16) {
-      const cv::v_uint8x16 fore = cv::v_pack(fore8(u), fore8(u + 8));
+      const cv::v_uint8x16 fore = ~cv::v_reinterpret_as_u8(cv::v_pack(notFore8(u), notFore8(u + 8)));
       cv::v_store(f + u, fore);
       if (cv::v_check_any(fore)) {
         if (first < 0) first = u;
@@ -542,11 +578,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
       while (u < stop) {
         const int sub_end = prev ? std::min(stop, runEnd(prev, u, stop, prev[u])) : stop;
         int sub_count = 0;
-        for (int k = u; k < sub_end; ++k) {
-          const int has = d[k] != 0;
-          sub_count += has;
-          sum_u += has * k;
-        }
+        countReadings(d, u, sub_end, sub_count, sum_u);
         if (prev) overlap_[c][prev[u]] += sub_count;
         count += sub_count;
         u = sub_end;
