@@ -93,6 +93,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   const auto firstCell = [&](int pixel) { return (pixel + step - 1) / step; };
   const int x0 = box.empty() ? 0 : firstCell(box.x), x1 = box.empty() ? 0 : std::min(w, firstCell(box.x + box.width));
   const int y0 = box.empty() ? 0 : firstCell(box.y), y1 = box.empty() ? 0 : std::min(h, firstCell(box.y + box.height));
+  cells_ = cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
   const auto offBody = [&](int y, int from, int to) {
     if (from >= to) return;
     const int i = (y + 1) * stride + from + 1;
@@ -190,54 +191,62 @@ void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
   auto* dist = out.distance_padded.ptr<float>(0);
   auto* pred = out.predecessor_padded.ptr<int>(0);
   const int reach = std::max(2, kBridgeReach / out.step);
-  component_.assign(static_cast<std::size_t>(stride) * static_cast<std::size_t>(h + 2), -1);
+  component_.resize(static_cast<std::size_t>(stride) * static_cast<std::size_t>(h + 2));
+  // Unreached cells lie in the mask's box (cells_), and the flood reads a
+  // cell's component only when the cell is unreached: the box's rows are
+  // all that needs resetting and scanning, in the whole grid's order.
+  const auto rows_begin = component_.begin() + static_cast<std::ptrdiff_t>(cells_.y + 1) * stride;
+  const auto rows_end = rows_begin + static_cast<std::ptrdiff_t>(cells_.height) * stride;
   for (int round = 0; round < 3; ++round) {
     seeds_.clear();
-    std::fill(component_.begin(), component_.end(), -1);
+    std::fill(rows_begin, rows_end, -1);
     int label = 0;
-    for (int start = stride + 1; start < stride * (h + 1); ++start) {
-      if (!std::isinf(dist[start]) || component_[static_cast<std::size_t>(start)] >= 0) continue;
-      // Flood the island (8-connected, unreached pixels).
-      island_.clear();
-      island_.push_back(start);
-      component_[static_cast<std::size_t>(start)] = label;
-      for (std::size_t k = 0; k < island_.size(); ++k) {
-        for (const int off : {-1, 1, -stride, stride, -stride - 1, -stride + 1, stride - 1, stride + 1}) {
-          const int j = island_[k] + off;
-          if (std::isinf(dist[j]) && component_[static_cast<std::size_t>(j)] < 0) {
-            component_[static_cast<std::size_t>(j)] = label;
-            island_.push_back(j);
-          }
-        }
-      }
-      ++label;
-      if (island_.size() < kMinIsland) continue;
-      float best = std::numeric_limits<float>::max();
-      int best_a = -1, best_b = -1;
-      const std::size_t sample = std::max<std::size_t>(1, island_.size() / 100);
-      for (std::size_t k = 0; k < island_.size(); k += sample) {
-        const int a = island_[k];
-        const int ax = a % stride - 1, ay = a / stride - 1;
-        for (int dy = -reach; dy <= reach; ++dy) {
-          if (ay + dy < 0 || ay + dy >= h) continue;
-          for (int dx = -reach; dx <= reach; ++dx) {
-            if (ax + dx < 0 || ax + dx >= w) continue;
-            const int b = a + dy * stride + dx;
-            if (dist[b] < 0 || std::isinf(dist[b])) continue;
-            const cv::Vec3f g = pts[a] - pts[b];
-            const float gap = g.dot(g);
-            if (gap < best) {
-              best = gap;
-              best_a = a;
-              best_b = b;
+    for (int y = cells_.y; y < cells_.y + cells_.height; ++y) {
+      const int row = (y + 1) * stride + cells_.x + 1;
+      for (int start = row; start < row + cells_.width; ++start) {
+        if (!std::isinf(dist[start]) || component_[static_cast<std::size_t>(start)] >= 0) continue;
+        // Flood the island (8-connected, unreached pixels).
+        island_.clear();
+        island_.push_back(start);
+        component_[static_cast<std::size_t>(start)] = label;
+        for (std::size_t k = 0; k < island_.size(); ++k) {
+          for (const int off : {-1, 1, -stride, stride, -stride - 1, -stride + 1, stride - 1, stride + 1}) {
+            const int j = island_[k] + off;
+            if (std::isinf(dist[j]) && component_[static_cast<std::size_t>(j)] < 0) {
+              component_[static_cast<std::size_t>(j)] = label;
+              island_.push_back(j);
             }
           }
         }
+        ++label;
+        if (island_.size() < kMinIsland) continue;
+        float best = std::numeric_limits<float>::max();
+        int best_a = -1, best_b = -1;
+        const std::size_t sample = std::max<std::size_t>(1, island_.size() / 100);
+        for (std::size_t k = 0; k < island_.size(); k += sample) {
+          const int a = island_[k];
+          const int ax = a % stride - 1, ay = a / stride - 1;
+          for (int dy = -reach; dy <= reach; ++dy) {
+            if (ay + dy < 0 || ay + dy >= h) continue;
+            for (int dx = -reach; dx <= reach; ++dx) {
+              if (ax + dx < 0 || ax + dx >= w) continue;
+              const int b = a + dy * stride + dx;
+              if (dist[b] < 0 || std::isinf(dist[b])) continue;
+              const cv::Vec3f g = pts[a] - pts[b];
+              const float gap = g.dot(g);
+              if (gap < best) {
+                best = gap;
+                best_a = a;
+                best_b = b;
+              }
+            }
+          }
+        }
+        if (best_a < 0) continue;
+        dist[best_a] = dist[best_b] + std::sqrt(best);
+        pred[best_a] = best_b;
+        seeds_.push_back(best_a);
       }
-      if (best_a < 0) continue;
-      dist[best_a] = dist[best_b] + std::sqrt(best);
-      pred[best_a] = best_b;
-      seeds_.push_back(best_a);
     }
     if (seeds_.empty()) return;
     run(out);

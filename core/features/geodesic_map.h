@@ -104,6 +104,7 @@ class GeodesicMapper {
   std::vector<BucketEntry> entries_;
   std::vector<int> queued_in_;  // per node: the bucket holding its unexpanded entry, -1 = none
   std::vector<int> seeds_;
+  cv::Rect cells_;  // this frame's cells inside the mask's box: only they can be on the body
   std::vector<int> component_;
   std::vector<int> island_;
 };
