@@ -73,6 +73,12 @@ class GeodesicMapper {
   // mask's 2D centroid (input pixels). Dijkstra starts at the body pixel
   // nearest to it (the centroid itself may be off the body).
   void process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Point2f centroid,
+               const CameraIntrinsics& camera, GeodesicMap& out) {
+    process(depth, user_mask, cv::Rect(0, 0, user_mask.cols, user_mask.rows), centroid, camera, out);
+  }
+  // The same, told that the mask is zero outside `mask_box` (input pixels;
+  // UserSegment::user_box): only the grid cells inside it are looked at.
+  void process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Rect mask_box, cv::Point2f centroid,
                const CameraIntrinsics& camera, GeodesicMap& out);
 
  private:
@@ -98,6 +104,7 @@ class GeodesicMapper {
   std::vector<BucketEntry> entries_;
   std::vector<int> queued_in_;  // per node: the bucket holding its unexpanded entry, -1 = none
   std::vector<int> seeds_;
+  cv::Rect cells_;  // this frame's cells inside the mask's box: only they can be on the body
   std::vector<int> component_;
   std::vector<int> island_;
 };

@@ -109,6 +109,36 @@ inline void backProjectRun(const std::uint16_t* d, const float* rx, float ry, in
   }
 }
 
+// The pixels of [u, stop) of a depth row with a reading: how many (added to
+// `count`) and the sum of their u (added to `sum_u`). Integers, so eight at
+// a time gives the same sums.
+inline void countReadings(const std::uint16_t* d, int u, int stop, int& count, long long& sum_u) {
+  int k = u;
+#if CV_SIMD128
+  if (stop - k >= 16) {
+    const cv::v_uint16x8 zero = cv::v_setzero_u16();
+    const cv::v_uint32x4 eight = cv::v_setall_u32(8);
+    cv::v_uint32x4 counts = cv::v_setzero_u32(), sums = cv::v_setzero_u32();
+    cv::v_uint32x4 lo_u(k, k + 1, k + 2, k + 3), hi_u(k + 4, k + 5, k + 6, k + 7);
+    for (; k + 8 <= stop; k += 8) {
+      cv::v_uint32x4 lo, hi;  // 0xFFFF where there is a reading, else 0
+      cv::v_expand(cv::v_load(d + k) != zero, lo, hi);
+      counts += cv::v_shr<15>(lo) + cv::v_shr<15>(hi);
+      sums += (lo_u & lo) + (hi_u & hi);  // u < 65536: the 16-bit mask keeps it whole
+      lo_u += eight;
+      hi_u += eight;
+    }
+    count += static_cast<int>(cv::v_reduce_sum(counts));
+    sum_u += cv::v_reduce_sum(sums);
+  }
+#endif
+  for (; k < stop; ++k) {
+    const int has = d[k] != 0;
+    count += has;
+    sum_u += has * k;
+  }
+}
+
 // Zeroes `rect` of `m` (a view: no allocation).
 void clearRect(cv::Mat1b& m, cv::Rect rect) {
   rect &= cv::Rect(0, 0, m.cols, m.rows);
@@ -118,6 +148,13 @@ void clearRect(cv::Mat1b& m, cv::Rect rect) {
 }
 
 }  // namespace
+
+void Segmenter::clearOutput(cv::Mat1b& image, const Written& written) {
+  if (image.data == written.buffer.data && image.size() == written.buffer.size() && image.step == written.buffer.step)
+    clearRect(image, written.area);
+  else
+    fillMat(image, std::uint8_t{0});
+}
 
 int Segmenter::gapFor(int width) { return std::max(4, width / 50); }
 
@@ -186,13 +223,19 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
 #if CV_SIMD128
     // 16 pixels at a time: GCC does not vectorise the scalar loop below for
     // the baseline x86-64 target (no unsigned 16-bit compare in SSE2).
+    // Written as its negation, "no reading, or a background reading within
+    // the threshold", which SSE2 has few instructions for: OpenCV's u16
+    // subtraction saturates, so |d - b| - thr is 0 exactly when |d - b| <=
+    // thr (no unsigned compare needed), and a 0 / -1 mask packs to bytes in
+    // one signed pack.
     const cv::v_uint16x8 zero = cv::v_setzero_u16(), vthr = cv::v_setall_u16(thr);
-    const auto fore8 = [&](int at) {
+    const auto notFore8 = [&](int at) {
       const cv::v_uint16x8 dv = cv::v_load(d + at), bv = cv::v_load(b + at);
-      return (dv != zero) & ((bv == zero) | (cv::v_absdiff(dv, bv) > vthr));
+      const cv::v_uint16x8 over = ((dv - bv) | (bv - dv)) - vthr;
+      return cv::v_reinterpret_as_s16((dv == zero) | (~(bv == zero) & (over == zero)));
     };
     for (; u + 16 <= depth.cols; u += 16) {
-      const cv::v_uint8x16 fore = cv::v_pack(fore8(u), fore8(u + 8));
+      const cv::v_uint8x16 fore = ~cv::v_reinterpret_as_u8(cv::v_pack(notFore8(u), notFore8(u + 8)));
       cv::v_store(f + u, fore);
       if (cv::v_check_any(fore)) {
         if (first < 0) first = u;
@@ -416,6 +459,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   out.user_id = 0;
   out.user_pixels = 0;
   out.centroid = {0, 0};
+  out.user_box = {};
   out.floor = {};
   if (depth.empty()) {
     out.contours.clear();
@@ -536,11 +580,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
       while (u < stop) {
         const int sub_end = prev ? std::min(stop, runEnd(prev, u, stop, prev[u])) : stop;
         int sub_count = 0;
-        for (int k = u; k < sub_end; ++k) {
-          const int has = d[k] != 0;
-          sub_count += has;
-          sum_u += has * k;
-        }
+        countReadings(d, u, sub_end, sub_count, sum_u);
         if (prev) overlap_[c][prev[u]] += sub_count;
         count += sub_count;
         u = sub_end;
@@ -591,8 +631,8 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
-  fillMat(out.user_map, std::uint8_t{0});
-  fillMat(out.user_mask, std::uint8_t{0});
+  clearOutput(out.user_map, written_map_);
+  clearOutput(out.user_mask, written_mask_);
   out.points.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));  // once: then never grows
   for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
@@ -625,6 +665,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     }
   }
   out.user_pixels = static_cast<int>(out.points.size());
+  // Both are zero outside `area` (n == 0: everywhere).
+  written_map_.buffer = out.user_map;
+  written_mask_.buffer = out.user_mask;
+  written_map_.area = written_mask_.area = n > 0 ? area : cv::Rect();
+  if (out.user_id != 0) out.user_box = written_mask_.area;
   // The map is zero outside `area`: copy that, clear the rest of what the
   // last copy wrote (the same as copying the whole map, 300 KB less traffic).
   if (previous_map_.size() != depth.size()) {
