@@ -42,7 +42,7 @@ std::vector<Dof> rootDofs() {
           {DofKind::TranslateZ, 0, 0.2, 12, 0.05},
           rot(DofKind::RotateY, 0, -90, 90, 5),   // yaw: turning away from the camera
           rot(DofKind::RotateX, 0, -30, 80, 3),   // pitch: leaning toward the camera (+)
-          rot(DofKind::RotateZ, 0, -45, 45, 3)};  // roll: leaning sideways
+          rot(DofKind::RotateZ, 0, -25, 25, 3)};  // roll: leaning sideways
 }
 
 JointDef arm(int torso, double side, std::string_view shoulder) {
