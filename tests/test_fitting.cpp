@@ -157,15 +157,21 @@ TEST(PoseMinimisers, LevenbergMarquardtAgreesWithCcdOnAnEasyPose) {
   EXPECT_LT(worstJointError(kin, lm, ccd), 0.04);
 }
 
+// No target active: only the priors (pulls, heading, size prior) act.
+PoseProblem priorsOnly(const SkeletonKinematics& kin, const PoseVector& start) {
+  PoseProblem problem(kin);
+  problem.targets.resize(kin.model().joints.size());
+  problem.previous = start;
+  return problem;
+}
+
 // The heading term alone turns the root's yaw to the heading, in both
 // minimisers (LM here with fewer residuals than unknowns), and costs nothing
 // when it is off.
 TEST(PoseMinimisers, HeadingDrawsTheYaw) {
   SkeletonKinematics kin(skeletonModel("upper"));
   const PoseVector start = kin.restPose({0.0, 0.0, 2.5}, 1.0);
-  PoseProblem problem(kin);
-  problem.targets.resize(kin.model().joints.size());
-  problem.previous = start;
+  PoseProblem problem = priorsOnly(kin, start);
   problem.heading_dof = 3;  // the root's yaw
   ASSERT_EQ(kin.dof(3).kind, DofKind::RotateY);
   problem.heading_weight = 0;
@@ -191,9 +197,7 @@ TEST(PoseMinimisers, HeadingDrawsTheYaw) {
 TEST(PoseMinimisers, SizePriorDrawsTheSizeTowardTheReference) {
   SkeletonKinematics kin(skeletonModel("lower"));
   const PoseVector start = kin.restPose({0.0, 0.0, 2.5}, 0.8);
-  PoseProblem problem(kin);
-  problem.targets.resize(kin.model().joints.size());
-  problem.previous = start;
+  PoseProblem problem = priorsOnly(kin, start);
   problem.size_pull = 0.5;
   problem.size_prior = 0.3;
   PoseVector ccd = start, lm = start;
