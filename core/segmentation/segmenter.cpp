@@ -436,7 +436,8 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, const 
   for (std::size_t i = 0; i < out.contours.size(); ++i) {
     const auto& part = out.contours[i];
     if (is_candidate_[i] || part.size() < 8) continue;
-    if ((cv::boundingRect(part) & reach).empty()) continue;
+    const cv::Rect part_box = cv::boundingRect(part);
+    if ((part_box & reach).empty()) continue;
     const std::size_t part_stride = std::max<std::size_t>(1, part.size() / 64);
     bool near = false;
     for (std::size_t a = 0; a < part.size() && !near; a += part_stride)
@@ -447,7 +448,10 @@ void Segmenter::attachParts(const UserInfo& user, const UserSegment& out, const 
     if (near && without_background && !partOfUserWithoutBackground(user, label, part, out, depth, camera)) near = false;
     if (!near) continue;
     filler_.fill(labels_, part, label);
-    if (attached_count_ < kMaxUsers) attached_[static_cast<std::size_t>(attached_count_++)] = static_cast<int>(i);
+    if (attached_count_ < kMaxUsers) {
+      attached_[static_cast<std::size_t>(attached_count_++)] = static_cast<int>(i);
+      attached_box_ |= part_box;
+    }
   }
 }
 
@@ -615,14 +619,14 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
       if (info.id == params_.segmentation.user) tracked = &info;
   }
   attached_count_ = 0;
+  attached_box_ = {};
   if (tracked) {
     out.user_id = tracked->id;
     out.centroid = tracked->centroid;
     attachParts(*tracked, out, depth, camera);
     // An attached part can reach beyond the users' area (it need only come
     // near the outline): the passes below cover it whole.
-    for (int k = 0; k < attached_count_; ++k)
-      area |= cv::boundingRect(out.contours[static_cast<std::size_t>(attached_[static_cast<std::size_t>(k)])]);
+    area |= attached_box_;
     if (background_.method() != BackgroundMethod::None) {
       const cv::Rect grown = growUser(*tracked, out, depth, background);
       area |= grown;

@@ -138,6 +138,7 @@ class Segmenter {
   std::vector<int> grow_stack_;  // growUser's flood: pixel indices (y * width + x)
   std::array<int, kMaxUsers> attached_{};  // contours attachParts gave the tracked user (the first kMaxUsers)
   int attached_count_ = 0;
+  cv::Rect attached_box_;  // the bounding box of those parts (empty: none)
   std::vector<char> is_candidate_;
   FloorFitter floor_fitter_;  // background none
   std::vector<std::int16_t> near3_;  // background none: three rows of 1x3 nearest readings

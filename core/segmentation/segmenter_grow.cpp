@@ -15,8 +15,6 @@
 #include <cmath>
 #include <cstdlib>
 
-#include <opencv2/imgproc.hpp>
-
 #include "core/segmentation/segmenter.h"
 
 namespace opensf {
@@ -34,9 +32,7 @@ cv::Rect Segmenter::growUser(const UserInfo& user, const UserSegment& out, const
   const int w = depth.cols, h = depth.rows;
   // Within a reach of the box of the user and its attached parts, one pixel
   // in from the frame's edge (the 4 neighbours need no checks).
-  cv::Rect box = user.box;
-  for (int c = 0; c < attached_count_; ++c)
-    box |= cv::boundingRect(out.contours[static_cast<std::size_t>(attached_[static_cast<std::size_t>(c)])]);
+  const cv::Rect box = user.box | attached_box_;
   const int reach = 2 * gapFor(w);
   const cv::Rect bounds = cv::Rect(box.x - reach, box.y - reach, box.width + 2 * reach, box.height + 2 * reach) &
                           cv::Rect(1, 1, w - 2, h - 2);
