@@ -57,27 +57,31 @@ void FeatureDetector::addProtrusions(const GeodesicMap& map, FeatureSet& out) {
                                     [&](const FeaturePoint& f) { return (f.position - position).norm() < merge; });
     if (served) continue;
     const bool on_a_path = std::any_of(out.points.begin(), out.points.end(), [&](const FeaturePoint& f) {
-      if (!(f.geodesic > geodesic)) return false;
-      for (int k = 0; k < f.path_length; ++k) {
-        const cv::Point q = path_points_[static_cast<std::size_t>(f.path_begin + k)];
-        if (protrusions_.component()(q.y, q.x) == component && map.distanceAt(q.x, q.y) > 0.5f * geodesic &&
-            (map.pointAt(q.x, q.y) - position).norm() < on_path)
-          return true;
-      }
-      return false;
+      return f.geodesic > geodesic && pathPassesNear(map, f, position, geodesic, on_path, [&](cv::Point q) {
+               return protrusions_.component()(q.y, q.x) == component;
+             });
     });
     if (on_a_path) continue;
-    FeaturePoint f;
-    f.working = p;
-    f.pixel = {static_cast<float>(p.x * map.step), static_cast<float>(p.y * map.step)};
-    f.position = position;
-    f.geodesic = geodesic;
-    f.source = FeatureSource::Protrusion;
-    f.path_begin = static_cast<int>(path_points_.size());
-    map.pathToSource(p.x, p.y, path_points_);
-    f.path_length = static_cast<int>(path_points_.size()) - f.path_begin;
+    FeaturePoint f = pointOn(map, p, FeatureSource::Protrusion);
+    tracePath(map, f);
     out.points.push_back(f);
   }
+}
+
+FeaturePoint FeatureDetector::pointOn(const GeodesicMap& map, cv::Point p, FeatureSource source) {
+  FeaturePoint f;
+  f.working = p;
+  f.pixel = {static_cast<float>(p.x * map.step), static_cast<float>(p.y * map.step)};
+  f.position = map.pointAt(p.x, p.y);
+  f.geodesic = map.distanceAt(p.x, p.y);
+  f.source = source;
+  return f;
+}
+
+void FeatureDetector::tracePath(const GeodesicMap& map, FeaturePoint& f) {
+  f.path_begin = static_cast<int>(path_points_.size());
+  map.pathToSource(f.working.x, f.working.y, path_points_);
+  f.path_length = static_cast<int>(path_points_.size()) - f.path_begin;
 }
 
 void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
@@ -192,41 +196,23 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
     const bool duplicate = std::any_of(candidates_.begin(), candidates_.end(),
                                        [&](const FeaturePoint& f) { return f.working == p; });
     if (duplicate) continue;
-    FeaturePoint f;
-    f.working = p;
-    f.pixel = {static_cast<float>(p.x * map.step), static_cast<float>(p.y * map.step)};
-    f.position = map.pointAt(p.x, p.y);
-    f.geodesic = map.distanceAt(p.x, p.y);
-    candidates_.push_back(f);
+    candidates_.push_back(pointOn(map, p, FeatureSource::Extremum));
   }
 
   // Paths first: the suppression below looks along them.
   path_points_.clear();
-  for (FeaturePoint& f : candidates_) {
-    f.path_begin = static_cast<int>(path_points_.size());
-    map.pathToSource(f.working.x, f.working.y, path_points_);
-    f.path_length = static_cast<int>(path_points_.size()) - f.path_begin;
-  }
+  for (FeaturePoint& f : candidates_) tracePath(map, f);
   // Suppress a feature that has a farther one near it, in 3D and along the
   // body (the 2012 rule), or that lies on a farther feature's path to the
   // centre (a wrist below its fist: the fist's path runs through it).
   const float radius = static_cast<float>(params_.suppress_radius);
   const float on_path = radius * 0.5f;
   for (const FeaturePoint& a : candidates_) {
-    bool suppressed = false;
-    for (const FeaturePoint& b : candidates_) {
-      if (suppressed) break;
-      if (!(b.geodesic > a.geodesic)) continue;
-      if (std::abs(b.geodesic - a.geodesic) < radius && (b.position - a.position).norm() < radius) {
-        suppressed = true;
-        break;
-      }
-      for (int k = 0; k < b.path_length && !suppressed; ++k) {
-        const cv::Point p = path_points_[static_cast<std::size_t>(b.path_begin + k)];
-        suppressed = map.distanceAt(p.x, p.y) > 0.5f * a.geodesic &&
-                     (map.pointAt(p.x, p.y) - a.position).norm() < on_path;
-      }
-    }
+    const bool suppressed = std::any_of(candidates_.begin(), candidates_.end(), [&](const FeaturePoint& b) {
+      if (!(b.geodesic > a.geodesic)) return false;
+      if (std::abs(b.geodesic - a.geodesic) < radius && (b.position - a.position).norm() < radius) return true;
+      return pathPassesNear(map, b, a.position, a.geodesic, on_path, [](cv::Point) { return true; });
+    });
     if (!suppressed) out.points.push_back(a);
   }
   if (params_.protrusions) addProtrusions(map, out);

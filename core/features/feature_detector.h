@@ -57,6 +57,24 @@ class FeatureDetector {
  private:
   cv::Point climb(const GeodesicMap& map, cv::Point start) const;
   bool nearBorder(const GeodesicMap& map, cv::Point working) const;
+  // The feature point at working pixel p; tracePath appends its way to the
+  // centre to path_points_.
+  static FeaturePoint pointOn(const GeodesicMap& map, cv::Point p, FeatureSource source);
+  void tracePath(const GeodesicMap& map, FeaturePoint& f);
+  // Whether `farther`'s way to the centre passes within `within` metres of
+  // `position`, at path points beyond half of `geodesic` from the centre
+  // that `counts` accepts.
+  template <class Counts>
+  bool pathPassesNear(const GeodesicMap& map, const FeaturePoint& farther, const Eigen::Vector3f& position,
+                      float geodesic, float within, Counts counts) const {
+    for (int k = 0; k < farther.path_length; ++k) {
+      const cv::Point q = path_points_[static_cast<std::size_t>(farther.path_begin + k)];
+      if (map.distanceAt(q.x, q.y) > 0.5f * geodesic && (map.pointAt(q.x, q.y) - position).norm() < within &&
+          counts(q))
+        return true;
+    }
+    return false;
+  }
   void addProtrusions(const GeodesicMap& map, FeatureSet& out);
 
   Params params_;
