@@ -273,11 +273,8 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
                         &out.verdicts);
 
   nearest_.setCloud(in.depth, in.segment.user_mask, in.segment.user_pixels, in.camera);
-  for (const auto& j : joints) {
-    if (j.energy != JointEnergy::Feature) continue;
-    const Track* track = labelledTrack(in.tracks, j.role);
-    nearest_.buildPath(pathSlot(j.role), in.features, track ? track->feature : -1, in.geodesic);
-  }
+  for (const auto& j : joints)
+    if (j.energy == JointEnergy::Feature) buildPath(in, j.role);
 
   problem.previous = state_.pose;
   problem.optimise_size = params_.fitting.ccd_minimize_size && model_->optimise_size;
@@ -335,11 +332,15 @@ double SkeletonFitter::dataEnergy(const FitInput& in, const PoseVector& pose) {
   return e;
 }
 
-void SkeletonFitter::rebuildHandPaths(const FitInput& in) {
-  for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
-    const Track* track = labelledTrack(in.tracks, role);
-    nearest_.buildPath(pathSlot(role), in.features, track ? track->feature : -1, in.geodesic);
-  }
+void SkeletonFitter::buildPath(const FitInput& in, FeatureRole role) {
+  const Track* track = labelledTrack(in.tracks, role);
+  nearest_.buildPath(pathSlot(role), in.features, track ? track->feature : -1, in.geodesic);
+}
+
+void SkeletonFitter::swapHandLabels(const FitInput& in) {
+  for (auto& label : state_.labels) label.second = otherHand(label.second);
+  buildPath(in, FeatureRole::LeftHand);
+  buildPath(in, FeatureRole::RightHand);
 }
 
 // A person who turned round (or came back in) ends facing the camera with
@@ -365,8 +366,7 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
   kept_evidence_ = evidence_;
   const double kept_energy = dataEnergy(in, pose);
   const float kept_out_energy = out.energy;
-  for (auto& label : state_.labels) label.second = otherHand(label.second);
-  rebuildHandPaths(in);
+  swapHandLabels(in);
   PoseVector facing_camera = pose;
   facing_camera[yaw_dof_] = 0;
   minimise(in, facing_camera, std::max(params_.fitting.ccd_max_iter, kSwappedHandsRounds), out);
@@ -375,8 +375,7 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
     for (TrackVerdict& v : out.verdicts) v.role = otherHand(v.role);
     return;
   }
-  for (auto& label : state_.labels) label.second = otherHand(label.second);
-  rebuildHandPaths(in);
+  swapHandLabels(in);
   problem_->targets = kept_targets_;
   evidence_ = kept_evidence_;
   out.energy = kept_out_energy;

@@ -88,7 +88,10 @@ class SkeletonFitter {
   void computeTargets(const FitInput& in, const PosedJoints& posed, double size);
   void minimise(const FitInput& in, PoseVector& pose, int rounds, SkeletonResult& out);
   double dataEnergy(const FitInput& in, const PoseVector& pose);
-  void rebuildHandPaths(const FitInput& in);
+  // The geodesic path of `role`'s labelled track, for its joint's neighbours.
+  void buildPath(const FitInput& in, FeatureRole role);
+  // The hand labels exchanged, their paths with them (the turn-round hypothesis).
+  void swapHandLabels(const FitInput& in);
   void tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
   const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;
