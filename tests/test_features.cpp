@@ -163,15 +163,11 @@ TEST(Features, AFlatBodyHasNoProtrusions) {
 TEST(Features, CrossedArmsHandsGetAFeature) {
   ParamSet params;
   params.features.protrusions = true;
-  auto source = openSource("synthetic:cross_arms", params);
-  Pipeline pipeline(params, source->info().intrinsics);
   FeatureScorer scorer;
-  Frame frame;
-  FrameResult r;
-  while (source->read(frame) && frame.index <= 185) {
-    pipeline.process(frame, r);
+  test::runPipeline("synthetic:cross_arms", params, [&](const FrameResult& r) {
     if (r.index >= 130) scorer.add(r.index, r.features, r.tracks, *r.truth);
-  }
+    return r.index < 185;
+  });
   const FeatureEvalSummary e = scorer.summary();
   for (const auto& s : e.extremities) {
     if (s.name != "left_hand_tip" && s.name != "right_hand_tip") continue;

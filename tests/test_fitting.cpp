@@ -498,18 +498,15 @@ TEST(SkeletonFitting, AfterTurningRoundTheHandsAreOnTheirOwnSides) {
 TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
   ParamSet params;
   params.synthetic.second_person = true;
-  auto source = openSource("synthetic:demo", params);
-  Pipeline pipeline(params, source->info().intrinsics);
-  Frame frame;
-  FrameResult r;
   int scored = 0, far = 0;
-  for (int i = 0; i < 700 && source->read(frame); ++i) {
-    pipeline.process(frame, r);
+  test::runPipeline("synthetic:demo", params, [&](const FrameResult& r) {
     const JointTruth* torso = truthOf(r, "torso");
-    if (!r.skeleton.fitted || !torso || !torso->visible || i < 100) continue;
-    ++scored;
-    far += (r.skeleton.find("torso")->position - torso->position).norm() > 0.35f;
-  }
+    if (r.skeleton.fitted && torso && torso->visible && r.index >= 100) {
+      ++scored;
+      far += (r.skeleton.find("torso")->position - torso->position).norm() > 0.35f;
+    }
+    return r.index < 699;
+  });
   EXPECT_GT(scored, 400);
   EXPECT_LE(far, scored / 100);
 }
@@ -525,25 +522,17 @@ TEST(SkeletonFitting, WalkingSideOnTheNearHandIsTheRightOne) {
     SCOPED_TRACE(heading ? "heading from walk" : "no heading");
     ParamSet params;
     params.fitting.heading_from_walk = heading;
-    auto source = openSource("synthetic:t_pose", params);
-    Pipeline pipeline(params, source->info().intrinsics);
     JointScorer scorer;
-    Frame frame;
-    FrameResult r;
     double depth_gap = 0;  // left shoulder's z minus the right's, summed
     int fitted = 0;
-    while (source->read(frame) && frame.index <= 85) {
-      pipeline.process(frame, r);
-      if (r.index < 62 || !r.skeleton.fitted) continue;
-      scorer.add(r.index, r.skeleton, *r.truth);
-      const auto z = [&](std::string_view name) {
-        for (const auto& j : r.skeleton.joints)
-          if (j.name == name) return j.position.z();
-        return 0.0f;
-      };
-      depth_gap += z("left_shoulder") - z("right_shoulder");
-      ++fitted;
-    }
+    test::runPipeline("synthetic:t_pose", params, [&](const FrameResult& r) {
+      if (r.index >= 62 && r.skeleton.fitted) {
+        scorer.add(r.index, r.skeleton, *r.truth);
+        depth_gap += r.skeleton.find("left_shoulder")->position.z() - r.skeleton.find("right_shoulder")->position.z();
+        ++fitted;
+      }
+      return r.index < 85;
+    });
     ASSERT_GE(fitted, 20);
     const EvalSummary e = scorer.summary();
     const auto joint = [&](std::string_view name) {
@@ -560,15 +549,11 @@ TEST(SkeletonFitting, WalkingSideOnTheNearHandIsTheRightOne) {
 
 // Tracks a whole built-in clip and scores the frames from `first_scored` on.
 EvalSummary scoreClip(const std::string& clip, const ParamSet& params = {}, std::int64_t first_scored = 0) {
-  auto source = openSource("synthetic:" + clip, params);
-  Pipeline pipeline(params, source->info().intrinsics);
   JointScorer scorer;
-  Frame frame;
-  FrameResult r;
-  while (source->read(frame)) {
-    pipeline.process(frame, r);
+  test::runPipeline("synthetic:" + clip, params, [&](const FrameResult& r) {
     if (r.index >= first_scored) scorer.add(r.index, r.skeleton, *r.truth);
-  }
+    return true;
+  });
   return scorer.summary();
 }
 

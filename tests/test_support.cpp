@@ -1,5 +1,8 @@
 #include "tests/test_support.h"
 
+#include "core/pipeline/pipeline.h"
+#include "core/sources/source_factory.h"
+
 #include <atomic>
 #include <random>
 
@@ -30,6 +33,18 @@ cv::Mat1w boxDepth(int width, int height, std::uint16_t background_mm, cv::Rect 
   cv::Mat1w depth(height, width, background_mm);
   depth(box & cv::Rect(0, 0, width, height)).setTo(box_mm);
   return depth;
+}
+
+void runPipeline(const std::string& source, const ParamSet& params,
+                 const std::function<bool(const FrameResult&)>& after_frame) {
+  auto input = openSource(source, params);
+  Pipeline pipeline(params, input->info().intrinsics);
+  Frame frame;
+  FrameResult r;
+  while (input->read(frame)) {
+    pipeline.process(frame, r);
+    if (!after_frame(r)) return;
+  }
 }
 
 }  // namespace opensf::test

@@ -2,10 +2,14 @@
 // Shared helpers for the tests: temporary folders, the real frames in
 // ../shared (skipped with a reason when absent), small synthetic depth images.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+
+#include "core/pipeline/frame_result.h"
+#include "core/pipeline/param_set.h"
 
 namespace opensf::test {
 
@@ -28,6 +32,12 @@ std::filesystem::path realDataDir(const std::string& sub);
 
 // A depth image (mm) with a constant background and a box of `box_mm` depth.
 cv::Mat1w boxDepth(int width, int height, std::uint16_t background_mm, cv::Rect box, std::uint16_t box_mm);
+
+// Opens `source` with `params` and runs the whole pipeline on it, frame by
+// frame, calling `after_frame` with each result until it returns false or
+// the source ends.
+void runPipeline(const std::string& source, const ParamSet& params,
+                 const std::function<bool(const FrameResult&)>& after_frame);
 
 }  // namespace opensf::test
 
