@@ -598,6 +598,22 @@ TEST(SkeletonFitting, TheLowerBodyKeepsItsSize) {
   }
 }
 
+// The knees' path (the foot's, from the toes, cut at half its length)
+// ends below them: drawn back along it, they pulled the lower body down.
+// Standing (from frame 120), medians before: knees 5.3 and 5.8 cm, torso
+// 10.7; with the pull along the path dropped past its end 4.4, 4.1, 8.4.
+TEST(SkeletonFitting, TheKneesAreNotDrawnDownTheirFootsPath) {
+  ParamSet params;
+  params.fitting.skeleton = "lower";
+  const EvalSummary e = scoreClip("still", params, 120);
+  for (const auto& j : e.joints) {
+    if (j.name != "left_knee" && j.name != "right_knee" && j.name != "torso") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 40);
+    EXPECT_LT(100 * j.medianError(), j.name == "torso" ? 9.5 : 5.0);
+  }
+}
+
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
 // issue's targets, which are not met yet.
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {

@@ -149,8 +149,28 @@ bool NearestBodyPoints::meanNearestInCloud(const Eigen::Vector3f& query, Eigen::
   return meanNearest(cloud(), query, mean);
 }
 
-bool NearestBodyPoints::meanNearestOnPath(int slot, const Eigen::Vector3f& query, Eigen::Vector3f& mean) {
-  return hasPath(slot) && meanNearest(paths_[slot], query, mean);
+bool NearestBodyPoints::meanNearestOnPath(int slot, const Eigen::Vector3f& query, bool free_past_end, Eigen::Vector3f& mean) {
+  if (!hasPath(slot)) return false;
+  PointIndex& path = paths_[slot];
+  if (!meanNearest(path, query, mean)) return false;
+  if (!free_past_end) return true;
+  // A query beyond the cut end (its neighbours reach the last point kept)
+  // would be drawn back along the path to that end, which lies wherever
+  // the cut factor put it, not where the joint is: a knee below the cut
+  // of its foot's path was pulled down, the lower body with it. There the
+  // path only tells the joint's sideways place: the pull along the end's
+  // direction toward the centre is dropped.
+  const int last = path.count() - 1;
+  if (std::find(indices_.begin(), indices_.end(), last) == indices_.end()) return true;
+  const Eigen::Vector3f end = path.point(last);
+  int back = last;
+  while (back > 0 && (path.point(back) - end).squaredNorm() < kEndDirectionSpan * kEndDirectionSpan) --back;
+  const Eigen::Vector3f along = end - path.point(back);
+  if (along.squaredNorm() == 0) return true;
+  const Eigen::Vector3f d = along.normalized();
+  const float beyond = (query - mean).dot(d);
+  if (beyond > 0) mean += beyond * d;
+  return true;
 }
 
 bool NearestBodyPoints::topmostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point) {

@@ -87,7 +87,11 @@ class NearestBodyPoints {
   bool hasPath(int slot) const { return slot < static_cast<int>(paths_.size()) && !paths_[slot].empty(); }
   // Mean of the k nearest cloud / path points; false when there are none.
   bool meanNearestInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& mean);
-  bool meanNearestOnPath(int slot, const Eigen::Vector3f& query, Eigen::Vector3f& mean);
+  // With `free_past_end`, a query past the path's cut end keeps its place
+  // along the end's direction (only drawn sideways onto the path).
+  bool meanNearestOnPath(int slot, const Eigen::Vector3f& query, bool free_past_end, Eigen::Vector3f& mean);
+  // The length of path (metres) whose direction counts as the end's.
+  static constexpr float kEndDirectionSpan = 0.05f;
   // The extrapolators' choices among the k nearest cloud points.
   bool topmostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point);
   bool foremostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point);

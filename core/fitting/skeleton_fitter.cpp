@@ -193,7 +193,8 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
         break;
       }
       case JointEnergy::GeodesicPath:
-        if (nearest_.meanNearestOnPath(pathSlot(def.path_role), posed.position[j].cast<float>(), found)) {
+        if (nearest_.meanNearestOnPath(pathSlot(def.path_role), posed.position[j].cast<float>(),
+                                       def.free_past_path_end, found)) {
           t = {true, false, behindSurface(found, def.radius * size), kPathWeight};
           evidence_[j] = Evidence::Measured;
           break;

@@ -115,6 +115,7 @@ void addLowerBody(SkeletonModel& m) {
     knee.dofs = {rot(DofKind::RotateX, 0, 0, 150)};
     knee.energy = JointEnergy::GeodesicPath;
     knee.path_role = right ? FeatureRole::RightFoot : FeatureRole::LeftFoot;
+    knee.free_past_path_end = true;
     knee.radius = 0.06;
     m.joints.push_back(knee);
     m.joints.push_back({.name = right ? "right_foot" : "left_foot", .parent = h + 1, .display_parent = h + 1,

@@ -45,6 +45,10 @@ struct JointDef {
   JointEnergy energy = JointEnergy::None;
   FeatureRole role = FeatureRole::None;       // Feature: the role it is drawn to
   FeatureRole path_role = FeatureRole::None;  // GeodesicPath: whose path
+  // GeodesicPath: past the path's cut end the joint is drawn only sideways
+  // onto it, not back along it (the knees: their foot's path, measured from
+  // the toes, ends below them; the elbows do better held toward the end).
+  bool free_past_path_end = false;
   // Where the feature of an end effector lies relative to the joint (the
   // geodesic extremum is the top of the head, the finger tips, the toes), in
   // the joint's frame at reference size.
