@@ -133,6 +133,44 @@ TEST(Segmentation, SeveralPeopleKeepTheirIds) {
   EXPECT_EQ(cv::countNonZero(out.user_mask), 0);
 }
 
+// A user cut in two by a band with no reading (the shadow between the legs
+// walking side-on, or below forearms crossed over the belly), each piece tall
+// enough for a person: still one user, both pieces in its mask. A piece as
+// far behind as a second person would stand is someone else.
+TEST(Segmentation, AUserCutInTwoStaysOneUser) {
+  const auto person = [](std::uint16_t lower_mm) {
+    cv::Mat1w d(kH, kW, std::uint16_t{3000});
+    d(cv::Rect(60, 5, 30, 53)).setTo(1500);
+    d(cv::Rect(60, 63, 30, 52)).setTo(lower_mm);
+    return d;
+  };
+  for (const std::uint16_t lower_mm : {std::uint16_t{1500}, std::uint16_t{2200}}) {
+    SCOPED_TRACE(lower_mm);
+    Segmenter seg(params());
+    UserSegment out;
+    seg.process(cv::Mat1w(kH, kW, std::uint16_t{3000}), kCamera, out);
+    cv::Mat1w whole = person(1500);
+    whole(cv::Rect(60, 58, 30, 5)).setTo(1500);
+    seg.process(whole, kCamera, out);
+    ASSERT_EQ(out.users.size(), 1u);
+    const int id = out.user_id;
+    seg.process(person(lower_mm), kCamera, out);  // the band has no reading: two pieces
+    ASSERT_GE(out.contours.size(), 2u);
+    EXPECT_EQ(out.user_id, id);
+    EXPECT_EQ(out.user_mask(30, 75), 255);
+    if (lower_mm == 1500) {
+      EXPECT_EQ(out.users.size(), 1u);
+      EXPECT_EQ(out.user_map(90, 75), id);
+      EXPECT_EQ(out.user_mask(90, 75), 255);
+      EXPECT_EQ(out.users[0].pixels, cv::countNonZero(out.user_mask));
+    } else {
+      EXPECT_EQ(out.users.size(), 2u);
+      EXPECT_NE(out.user_map(90, 75), id);
+      EXPECT_EQ(out.user_mask(90, 75), 0);
+    }
+  }
+}
+
 TEST(Segmentation, MedianBackgroundIgnoresAPassingObject) {
   Segmenter::Params p = params("median");
   p.background.median_frames = 3;

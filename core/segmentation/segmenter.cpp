@@ -17,6 +17,9 @@ namespace {
 constexpr float kMinPersonHeight = 0.4f;
 constexpr float kMaxPersonHeight = 2.6f;
 constexpr float kMaxPersonWidth = 2.5f;
+// A piece split off a user lies within this of its median depth (metres):
+// a leg or the legs, not a person a step behind.
+constexpr double kSplitPieceDepth = 0.3;
 
 // The first u in [u, end) with a non-zero value, end if none; eight at a
 // time across the empty parts of a row.
@@ -363,7 +366,7 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
 }
 
 bool Segmenter::personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground,
-                            const cv::Mat1w& depth, const CameraIntrinsics& camera) {
+                            const cv::Mat1w& depth, const CameraIntrinsics& camera, double& median_z) {
   // The median depth of the component's own pixels (sampled on a grid over
   // its box) sizes it in metres. Not the outline's: edge pixels often read
   // the background behind a thin limb, and a side view is mostly edge.
@@ -380,6 +383,7 @@ bool Segmenter::personSized(const std::vector<cv::Point>& contour, const cv::Mat
   auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(scratch_.size() / 2);
   std::nth_element(scratch_.begin(), mid, scratch_.end());
   const double z = *mid * 0.001;
+  median_z = z;
   const double width = box.width * z / camera.fx, height = box.height * z / camera.fy;
   return height >= kMinPersonHeight && height <= kMaxPersonHeight && width <= kMaxPersonWidth;
 }
@@ -406,8 +410,28 @@ void Segmenter::assignIds(int n) {
     done[static_cast<std::size_t>(best_c)] = true;
     candidates_[static_cast<std::size_t>(best_c)].id = best_id;
   }
+  // A piece split off a user this frame (a leg cut off by the shadow between
+  // the legs walking side-on, the legs below forearms crossed in front of
+  // the belly): most of its pixels were that user's last frame, whose id
+  // another piece kept, and it lies at that piece's depth (a person passing
+  // behind, where the user stood a frame ago, does not). It stays that user.
+  joined_.fill(-1);
   for (int c = 0; c < n; ++c) {
     if (done[static_cast<std::size_t>(c)]) continue;
+    const auto& overlap = overlap_[static_cast<std::size_t>(c)];
+    const auto most = std::max_element(overlap.begin() + 1, overlap.end());
+    if (*most == 0 || 2 * *most < candidates_[static_cast<std::size_t>(c)].pixels) continue;
+    const int id = static_cast<int>(most - overlap.begin());
+    for (int m = 0; m < n; ++m)
+      if (done[static_cast<std::size_t>(m)] && joined_[static_cast<std::size_t>(m)] < 0 &&
+          candidates_[static_cast<std::size_t>(m)].id == id &&
+          std::abs(median_z_[static_cast<std::size_t>(m)] - median_z_[static_cast<std::size_t>(c)]) < kSplitPieceDepth) {
+        joined_[static_cast<std::size_t>(c)] = m;
+        candidates_[static_cast<std::size_t>(c)].id = id;
+      }
+  }
+  for (int c = 0; c < n; ++c) {
+    if (done[static_cast<std::size_t>(c)] || joined_[static_cast<std::size_t>(c)] >= 0) continue;
     while (used[static_cast<std::size_t>(next_id_)]) next_id_ = next_id_ % 255 + 1;
     candidates_[static_cast<std::size_t>(c)].id = next_id_;
     used[static_cast<std::size_t>(next_id_)] = true;
@@ -536,7 +560,8 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   labels_dirty_ = roi;
   for (int i = 0; i < static_cast<int>(out.contours.size()) && n < kMaxUsers; ++i) {
     const auto& contour = out.contours[static_cast<std::size_t>(i)];
-    if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera)) continue;
+    double median_z = 0;
+    if (cv::contourArea(contour) < min_area || !personSized(contour, out.foreground, depth, camera, median_z)) continue;
     filler_.fill(labels_, contour, static_cast<std::uint8_t>(n + 1));
     bool on_floor = false;
     if (background_.method() == BackgroundMethod::None && out.floor.found) {
@@ -555,6 +580,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = i, .on_floor = on_floor};
     overlap_[static_cast<std::size_t>(n)].fill(0);
     sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
+    median_z_[static_cast<std::size_t>(n)] = median_z;
     ++n;
   }
   if (background_.method() == BackgroundMethod::None) n = joinStackedPieces(out, n);
@@ -597,11 +623,26 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
   assignIds(n);
   id_of_label_.fill(0);
+  // A joined piece's pixels count for the user it joined (its outline stays
+  // its own: contours are the image's).
+  for (int c = 0; c < n; ++c) {
+    const int m = joined_[static_cast<std::size_t>(c)];
+    if (m < 0) continue;
+    auto& piece = candidates_[static_cast<std::size_t>(c)];
+    candidates_[static_cast<std::size_t>(m)].pixels += piece.pixels;
+    sum_u_[static_cast<std::size_t>(m)] += sum_u_[static_cast<std::size_t>(c)];
+    sum_v_[static_cast<std::size_t>(m)] += sum_v_[static_cast<std::size_t>(c)];
+    id_of_label_[static_cast<std::size_t>(c + 1)] = piece.id;
+  }
   for (int c = 0; c < n; ++c) {
     auto& info = candidates_[static_cast<std::size_t>(c)];
+    if (joined_[static_cast<std::size_t>(c)] >= 0) continue;
     id_of_label_[static_cast<std::size_t>(c + 1)] = info.pixels > 0 ? info.id : 0;
     if (info.pixels == 0) continue;
     info.box = cv::boundingRect(out.contours[static_cast<std::size_t>(info.contour)]);
+    for (int p = 0; p < n; ++p)
+      if (joined_[static_cast<std::size_t>(p)] == c)
+        info.box |= cv::boundingRect(out.contours[static_cast<std::size_t>(candidates_[static_cast<std::size_t>(p)].contour)]);
     info.centroid = {static_cast<float>(sum_u_[static_cast<std::size_t>(c)] / info.pixels),
                      static_cast<float>(sum_v_[static_cast<std::size_t>(c)] / info.pixels)};
     out.users.push_back(info);

@@ -77,8 +77,9 @@ class Segmenter {
   void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);  // segmenter_without_background.cpp
   void erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst);
   void binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst);
+  // Also gives the component's median depth (metres).
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground, const cv::Mat1w& depth,
-                   const CameraIntrinsics& camera);
+                   const CameraIntrinsics& camera, double& median_z);
   void assignIds(int candidates);
   int joinStackedPieces(const UserSegment& out, int n);
   const UserInfo* chooseWithoutBackground(const std::vector<UserInfo>& users) const;
@@ -133,7 +134,9 @@ class Segmenter {
   std::array<std::array<int, 256>, kMaxUsers> overlap_{};
   std::array<UserInfo, kMaxUsers> candidates_{};
   std::array<double, kMaxUsers> sum_u_{}, sum_v_{};
+  std::array<double, kMaxUsers> median_z_{};  // of each candidate's pixels, metres
   std::array<int, 256> id_of_label_{};
+  std::array<int, kMaxUsers> joined_{};  // the candidate a piece split off this frame joined, or -1
   std::vector<std::uint16_t> scratch_;
   std::vector<int> grow_stack_;  // growUser's flood: pixel indices (y * width + x)
   std::array<int, kMaxUsers> attached_{};  // contours attachParts gave the tracked user (the first kMaxUsers)
