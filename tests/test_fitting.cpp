@@ -614,14 +614,39 @@ TEST(SkeletonFitting, TheKneesAreNotDrawnDownTheirFootsPath) {
   }
 }
 
+// Walking in side-on, a person 1.60 m tall shows the leading leg first: the
+// skeleton, put on it, stayed there (frames 33-45, every joint 70-80 cm
+// off) until the head came. It now waits for a head label.
+TEST(SkeletonFitting, WalkingInTheSkeletonWaitsForTheHead) {
+  ParamSet params;
+  params.synthetic.height = 1.60;
+  int fitted = 0;
+  test::runPipeline("synthetic:still", params, [&](const FrameResult& r) {
+    if (!r.skeleton.fitted) return true;
+    ++fitted;
+    double sum = 0;
+    int n = 0;
+    for (const SkeletonJoint& joint : r.skeleton.joints)
+      for (const JointTruth& gt : r.truth->joints)
+        if (gt.name == joint.name && gt.visible) {
+          sum += (joint.position - gt.position).norm();
+          ++n;
+        }
+    EXPECT_LT(n > 0 ? sum / n : 0.0, 0.20) << "frame " << r.index;
+    return true;
+  });
+  EXPECT_GT(fitted, 100);
+}
+
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
-// issue's targets, which are not met yet.
+// issue's targets, which are not met yet. Detection is below 100% because the
+// skeleton waits for the head while the person walks in (4-5% of frames).
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
-  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 5.2}, {"t_pose", 4.9}, {"wave_right", 5.8}, {"turn", 9.0}}) {
+  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 3.6}, {"t_pose", 3.7}, {"wave_right", 4.2}, {"turn", 7.5}}) {
     SCOPED_TRACE(clip);
     const EvalSummary e = scoreClip(clip);
     EXPECT_LT(100 * e.overall.meanError(), max_mean_cm);
-    EXPECT_GT(e.overall.detectionRate(), 0.95);
+    EXPECT_GT(e.overall.detectionRate(), 0.93);
     EXPECT_GE(e.first_full_skeleton, 0);
   }
 }

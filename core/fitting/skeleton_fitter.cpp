@@ -249,8 +249,24 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   const SkeletonKinematics& kin = *kinematics_;
   bool first = false;
   if (!state_.engaged) {
+    // A person walking in shows a leg or an arm first: a skeleton put on
+    // that stayed there until the head came (synthetic clips at 1.60 m,
+    // frames 33-45: every joint 70-80 cm off, on the leading leg). So the
+    // skeleton waits, its labels kept, until an end effector is labelled,
+    // and the head where the model has one (the manual's fitting waits
+    // for the head and both hands).
+    if (in.segment.user_id != state_.user_id) state_ = {.user_id = in.segment.user_id};
+    classifier_.classify(roles_, in.features, in.tracks, 1.0, Eigen::Vector3d(0, 0, -1), state_.labels,
+                         &out.verdicts);
+    const bool head_role = std::find(roles_.begin(), roles_.end(), FeatureRole::Head) != roles_.end();
+    const auto labelled = [&](FeatureRole r) {
+      return std::any_of(state_.labels.begin(), state_.labels.end(), [&](const auto& l) { return l.second == r; });
+    };
+    if (state_.labels.empty() || (head_role && !labelled(FeatureRole::Head))) {
+      for (const auto& [id, role] : state_.labels) out.labels.push_back({id, featureRoleName(role)});
+      return;
+    }
     state_.engaged = true;
-    state_.user_id = in.segment.user_id;
     state_.pose = kin.restPose(behindSurface(in.features.torso, 0.1), 1.0);
     first = true;
   }
