@@ -192,6 +192,34 @@ TEST(PoseMinimisers, HeadingDrawsTheYaw) {
   }
 }
 
+// With the yaw's window turned round (heading_centre 180) both minimisers
+// take the yaw past the model's +-90 toward a heading behind the camera's
+// view, and no farther than the window's limit.
+TEST(PoseMinimisers, TheYawsWindowTurnsRound) {
+  SkeletonKinematics kin(skeletonModel("upper"));
+  PoseVector start = kin.restPose({0.0, 0.0, 2.5}, 1.0);
+  start[3] = 120;
+  PoseProblem problem = priorsOnly(kin, start);
+  problem.heading_dof = 3;
+  problem.heading_centre = 180;
+  problem.heading_weight = 0.05;
+  for (const double heading : {200.0, 300.0}) {
+    problem.heading = heading;
+    PoseVector ccd = start, lm = start;
+    for (int sweep = 0; sweep < 30; ++sweep) minimiseCcd(problem, ccd);
+    minimiseLm(problem, lm, 2000);
+    const double balance = (heading * problem.heading_weight + 120 * problem.angle_pull) /
+                           (problem.heading_weight + problem.angle_pull);
+    const double expected = std::min(balance, 270.0);
+    EXPECT_NEAR(ccd[3], expected, 1.0);
+    EXPECT_NEAR(lm[3], expected, 1.0);
+  }
+  problem.heading_centre = 0;  // the window facing the camera clamps it back
+  PoseVector back = start;
+  minimiseCcd(problem, back);
+  EXPECT_LE(back[3], 90.0);
+}
+
 // With no target, the size settles where the pull toward last frame's size
 // and the prior toward the reference body (1) balance, in both minimisers.
 TEST(PoseMinimisers, SizePriorDrawsTheSizeTowardTheReference) {
@@ -544,6 +572,25 @@ TEST(SkeletonFitting, WalkingSideOnTheNearHandIsTheRightOne) {
     const JointScore hand = joint("right_hand");
     EXPECT_LT(hand.medianError(), 0.08);
     EXPECT_GT(depth_gap / fitted, 0.15);
+  }
+}
+
+// Walking away from the camera (synthetic:walk, frames 155-185: the back to
+// the camera) lies beyond the yaw's half turn facing the camera; the fit
+// stood side-on at its limit with the shoulders and elbows swapped (25-30
+// cm off, median). Once the body has walked away for a few frames the yaw's
+// window turns round: 1-3 cm.
+TEST(SkeletonFitting, WalkingAwayTheFitTurnsItsBackToTheCamera) {
+  JointScorer scorer;
+  test::runPipeline("synthetic:walk", {}, [&](const FrameResult& r) {
+    if (r.index >= 155 && r.skeleton.fitted) scorer.add(r.index, r.skeleton, *r.truth);
+    return r.index < 185;
+  });
+  for (const auto& j : scorer.summary().joints) {
+    if (!j.name.ends_with("_shoulder") && !j.name.ends_with("_elbow")) continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 20);
+    EXPECT_LT(j.medianError(), 0.06);
   }
 }
 

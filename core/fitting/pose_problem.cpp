@@ -68,6 +68,12 @@ double PoseProblem::dofPrior(const PoseVector& pose, int i) const {
   return e;
 }
 
+void PoseProblem::clamp(PoseVector& pose) const {
+  const double yaw = heading_dof >= 0 ? pose[heading_dof] : 0.0;
+  kin_->clamp(pose);
+  if (heading_dof >= 0) pose[heading_dof] = std::clamp(yaw, dofMin(heading_dof), dofMax(heading_dof));
+}
+
 // The squared norm of residuals(), without building the vector.
 double PoseProblem::energy(const PoseVector& pose) const {
   kin_->forward(pose, posed_);
@@ -233,15 +239,15 @@ class CcdEnergy {
 MinimiserReport minimiseCcd(const PoseProblem& problem, PoseVector& pose, int max_line_steps) {
   const SkeletonKinematics& kin = problem.kinematics();
   const auto& joints = kin.model().joints;
-  kin.clamp(pose);
+  problem.clamp(pose);
   CcdEnergy energy(problem, pose);
   for (int effector = 0; effector < static_cast<int>(joints.size()); ++effector) {
     if (joints[effector].energy != JointEnergy::Feature) continue;
     for (int j = effector; j >= 0; j = joints[j].parent) {
       const int begin = kin.dofBegin(j);
       for (int d = 0; d < static_cast<int>(joints[j].dofs.size()); ++d) {
-        const Dof& dof = joints[j].dofs[d];
-        energy.lineSearch(pose, begin + d, dof.min, dof.max, dof.step, max_line_steps);
+        const int i = begin + d;
+        energy.lineSearch(pose, i, problem.dofMin(i), problem.dofMax(i), joints[j].dofs[d].step, max_line_steps);
       }
     }
   }
@@ -260,7 +266,8 @@ struct BoundedMap {
   std::vector<double> centre, half;
   std::vector<char> bounded;
 
-  explicit BoundedMap(const SkeletonKinematics& kin) {
+  explicit BoundedMap(const PoseProblem& problem) {
+    const SkeletonKinematics& kin = problem.kinematics();
     const int n = kin.size();
     centre.resize(n);
     half.resize(n);
@@ -269,8 +276,8 @@ struct BoundedMap {
       double lo = SkeletonKinematics::kMinSize, hi = SkeletonKinematics::kMaxSize;
       bool b = true;
       if (i < kin.sizeIndex()) {
-        lo = kin.dof(i).min;
-        hi = kin.dof(i).max;
+        lo = problem.dofMin(i);
+        hi = problem.dofMax(i);
         b = !isTranslation(kin.dof(i).kind);
       }
       centre[i] = 0.5 * (lo + hi);
@@ -322,8 +329,8 @@ struct LmFunctor {
 
 MinimiserReport minimiseLm(const PoseProblem& problem, PoseVector& pose, int max_evaluations) {
   const SkeletonKinematics& kin = problem.kinematics();
-  kin.clamp(pose);
-  const BoundedMap map(kin);
+  problem.clamp(pose);
+  const BoundedMap map(problem);
   LmFunctor f{&problem, &map, !problem.optimise_size, pose[kin.sizeIndex()], {}, {}};
   Eigen::NumericalDiff<LmFunctor> diff(f);
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<LmFunctor>> lm(diff);
@@ -335,7 +342,7 @@ MinimiserReport minimiseLm(const PoseProblem& problem, PoseVector& pose, int max
   PoseVector result;
   map.toPose(u, result);
   if (!problem.optimise_size) result[kin.sizeIndex()] = pose[kin.sizeIndex()];
-  kin.clamp(result);
+  problem.clamp(result);
   const double before = problem.energy(pose), after = problem.energy(result);
   if (after <= before) pose = result;  // LM never makes the fit worse
   return {std::min(before, after), static_cast<int>(lm.iter)};

@@ -40,6 +40,10 @@ class PoseProblem {
   int heading_dof = -1;
   double heading = 0;
   double heading_weight = 0;
+  // The half turn the root's yaw may take (dof `heading_dof`): its limits,
+  // +-90 degrees, around this centre. 0 faces the camera; +-180 turns the
+  // back to it (a person walking away).
+  double heading_centre = 0;
 
   int residualCount() const;
   void residuals(const PoseVector& pose, Eigen::VectorXd& out) const;
@@ -52,6 +56,11 @@ class PoseProblem {
     return t.active ? t.weight * ((t.at_tip ? tip : position) - t.point).squaredNorm() : 0.0;
   }
   double dofPrior(const PoseVector& pose, int i) const;
+  // Dof i's limits, the yaw's around heading_centre.
+  double dofMin(int i) const { return kin_->dof(i).min + (i == heading_dof ? heading_centre : 0.0); }
+  double dofMax(int i) const { return kin_->dof(i).max + (i == heading_dof ? heading_centre : 0.0); }
+  // Clamps every entry into its limits (the yaw's window included).
+  void clamp(PoseVector& pose) const;
 
  private:
   const SkeletonKinematics* kin_;

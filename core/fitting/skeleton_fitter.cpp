@@ -135,13 +135,72 @@ void SkeletonFitter::setParams(const Params& params) {
                       f.nn_geo_cutoff_factor});
 }
 
-void SkeletonFitter::updateWalk(const FeatureSet& features) {
+void SkeletonFitter::updateWalk(const FeatureSet& features, const std::vector<Eigen::Vector3f>& points) {
   if (state_.has_torso) {
     const Eigen::Vector3f step = features.torso - state_.torso;
     state_.walk = (1 - kWalkSmoothing) * state_.walk + kWalkSmoothing * Eigen::Vector2f(step.x(), step.z());
   }
   state_.torso = features.torso;
   state_.has_torso = true;
+  // The body's motion: the mean of the user's points, which no single
+  // pixel's depth moves (the torso point jumps 10-15 cm when it falls on a
+  // swinging arm, which reads as walking away for a few frames).
+  if (points.empty()) {
+    state_.has_body = false;
+    return;
+  }
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& p : points) sum += p.cast<double>();
+  const Eigen::Vector3f body = (sum / static_cast<double>(points.size())).cast<float>();
+  if (state_.has_body) {
+    const Eigen::Vector3f step = body - state_.body;
+    state_.body_walk = (1 - kWalkSmoothing) * state_.body_walk + kWalkSmoothing * Eigen::Vector2f(step.x(), step.z());
+    state_.body_rise = (1 - kWalkSmoothing) * state_.body_rise + kWalkSmoothing * step.y();
+  }
+  state_.body = body;
+  state_.has_body = true;
+}
+
+// The root yaw's window and the walking heading's pull. The window turns
+// round (the back to the camera) once the body has walked away for
+// kAwayFrames frames in a row with the fit already turned side-on, and back
+// when it walks toward the camera or across. Walking, the body keeps its
+// height; a squat or a bend also moves the points' mean back (synthetic:demo's
+// squat read as walking away and turned a person facing the camera round).
+void SkeletonFitter::updateHeading(PoseProblem& problem) {
+  problem.heading_dof = yaw_dof_;
+  problem.heading_weight = 0;
+  if (yaw_dof_ < 0) return;
+  // Facing (-sin yaw, -cos yaw) along a walk: 0 toward the camera, +-180 away.
+  const auto facingAlong = [](const Eigen::Vector2f& w) { return std::atan2(-w.x(), -w.y()) * kDegreesPerRadian; };
+  const double body_speed = state_.body_walk.norm();
+  const bool body_walking = params_.fitting.heading_from_walk && body_speed > kWalkingSpeed &&
+                            std::abs(state_.body_rise) < kWalkingRise * body_speed;
+  const double body_yaw = facingAlong(state_.body_walk);
+  state_.away_frames = body_walking && std::abs(body_yaw) > 180 - kWalkingAway ? state_.away_frames + 1 : 0;
+  double centre = state_.heading_centre;
+  if (centre == 0 && state_.away_frames >= kAwayFrames && std::abs(state_.pose[yaw_dof_]) > kTurnedAway)
+    centre = state_.pose[yaw_dof_] >= 0 ? 180 : -180;  // round on the side the fit is turned to
+  else if (centre != 0 && body_walking && std::abs(body_yaw) < 180 - kWalkingNotAway)
+    centre = 0;
+  if (centre != state_.heading_centre) {
+    double& yaw = state_.pose[yaw_dof_];
+    yaw += 360 * std::round((centre - yaw) / 360);  // the same facing nearest the new centre (270 is -90)
+    state_.heading_centre = centre;
+  }
+  problem.heading_centre = state_.heading_centre;
+  problem.clamp(state_.pose);
+  if (params_.fitting.heading_from_walk && state_.walk.norm() > kWalkingSpeed) {
+    // Facing along the walk, as the facing nearest the window's centre,
+    // within the window. Walking away in the window facing the camera, the
+    // pull goes to its nearest limit, side-on (a model free to turn round
+    // flips front for back on still people; measured against no pull there:
+    // better on synthetic:turn and demo, worse on walk).
+    const double walk_yaw = facingAlong(state_.walk);
+    const double heading = walk_yaw + 360 * std::round((problem.heading_centre - walk_yaw) / 360);
+    problem.heading = std::clamp(heading, problem.dofMin(yaw_dof_), problem.dofMax(yaw_dof_));
+    problem.heading_weight = kHeadingWeight;
+  }
 }
 
 // The direction the torso faces (camera frame, unit): -z turned by the root's yaw.
@@ -253,21 +312,9 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     state_.pose = kin.restPose(behindSurface(in.features.torso, 0.1), 1.0);
     first = true;
   }
-  updateWalk(in.features);
+  updateWalk(in.features, in.segment.points);
   PoseProblem& problem = *problem_;
-  problem.heading_dof = yaw_dof_;
-  problem.heading_weight = 0;
-  if (params_.fitting.heading_from_walk && yaw_dof_ >= 0 && state_.walk.norm() > kWalkingSpeed) {
-    // Facing (-sin yaw, -cos yaw) along the walk, within the yaw's limits.
-    // Walking away, the back to the camera, lies beyond the yaw's limits
-    // (a model free to turn round flips front for back on still people):
-    // the pull goes to the nearest limit, side-on, where at least the hands'
-    // left and right are not told the wrong way round (measured against no
-    // pull there: better on synthetic:turn and demo, worse on walk).
-    const Dof& yaw = kin.dof(yaw_dof_);
-    problem.heading = std::clamp(std::atan2(-state_.walk.x(), -state_.walk.y()) * kDegreesPerRadian, yaw.min, yaw.max);
-    problem.heading_weight = kHeadingWeight;
-  }
+  updateHeading(problem);
   const double size = state_.pose[kin.sizeIndex()];
   classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels,
                         &out.verdicts);
@@ -356,7 +403,9 @@ void SkeletonFitter::swapHandLabels(const FitInput& in) {
 // check, synthetic:turn 8.1 -> 14 cm). Where the toe cue is weak (the
 // synthetic person at 1.60 m) nothing is tried.
 void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
-  if (yaw_dof_ < 0 || std::abs(pose[yaw_dof_]) < kTurnedYaw || state_.walk.norm() > kWalkingSpeed) return;
+  if (yaw_dof_ < 0 || state_.heading_centre != 0 || std::abs(pose[yaw_dof_]) < kTurnedYaw ||
+      state_.walk.norm() > kWalkingSpeed)
+    return;
   const Track* left = labelledTrack(in.tracks, FeatureRole::LeftHand);
   const Track* right = labelledTrack(in.tracks, FeatureRole::RightHand);
   if (!left || !right || left->state != TrackState::Measured || right->state != TrackState::Measured) return;

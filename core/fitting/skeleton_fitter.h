@@ -37,6 +37,16 @@ struct FitterState {
   bool has_torso = false;
   Eigen::Vector3f torso{0, 0, 0};
   Eigen::Vector2f walk{0, 0};
+  // The centre of the root yaw's half turn: 0 facing the camera, +-180 with
+  // the back to it (set by walking away, cleared by walking toward or across).
+  double heading_centre = 0;
+  // The body's motion (the mean of the user's points): on the floor (x, z)
+  // and in height, metres per frame, smoothed; frames walking away in a row.
+  bool has_body = false;
+  Eigen::Vector3f body{0, 0, 0};
+  Eigen::Vector2f body_walk{0, 0};
+  float body_rise = 0;
+  int away_frames = 0;
 };
 
 struct FitInput {
@@ -62,6 +72,18 @@ class SkeletonFitter {
   // Walking faster than this (metres per frame, 0.36 m/s at 30 fps) turns
   // the torso toward the direction of travel (fitting.heading_from_walk).
   static constexpr double kWalkingSpeed = 0.012;
+  // The root yaw's window turns round (the back to the camera) when the
+  // body walks within kWalkingAway degrees of straight away from the camera
+  // for kAwayFrames frames in a row while the fit is turned at least
+  // kTurnedAway degrees; it turns back when the body walks more than
+  // kWalkingNotAway degrees off straight away (toward the camera or across).
+  // A body whose height changes by more than kWalkingRise of its speed is
+  // not walking (a squat).
+  static constexpr double kWalkingAway = 60;
+  static constexpr double kWalkingNotAway = 75;
+  static constexpr int kAwayFrames = 8;
+  static constexpr double kTurnedAway = 70;
+  static constexpr double kWalkingRise = 0.5;
   // The other hypothesis (facing the camera, hand labels exchanged) is tried
   // when the fit is turned at least this far (degrees) and the toes reach
   // this far toward the camera (metres); it stays when its energy is below
@@ -96,7 +118,8 @@ class SkeletonFitter {
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
   const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;
   int pathSlot(FeatureRole role) const { return static_cast<int>(role); }
-  void updateWalk(const FeatureSet& features);
+  void updateWalk(const FeatureSet& features, const std::vector<Eigen::Vector3f>& points);
+  void updateHeading(PoseProblem& problem);
   Eigen::Vector3d facing(const PoseVector& pose) const;
 
   Params params_;
