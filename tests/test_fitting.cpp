@@ -661,6 +661,18 @@ TEST(SkeletonFitting, TheKneesAreNotDrawnDownTheirFootsPath) {
   }
 }
 
+// The lower body has no head to tell the sides by: at 1.70 m the feet's
+// labels came out swapped at the turn to the camera and the fit stayed
+// side-on (still: 18.7 cm). A foot label clearly across the body now gives
+// way to a free foot on its side there too (7.5 cm).
+TEST(SkeletonFitting, TheLowerBodysFeetLabelsGiveWayAcrossTheBody) {
+  ParamSet params;
+  params.fitting.skeleton = "lower";
+  params.synthetic.height = 1.70;
+  const EvalSummary e = scoreClip("still", params);
+  EXPECT_LT(100 * e.overall.meanError(), 10.0);
+}
+
 // Walking in side-on, a person 1.60 m tall shows the leading leg first: the
 // skeleton, put on it, stayed there (frames 33-45, every joint 70-80 cm
 // off) until the head came. It now waits for a head label.

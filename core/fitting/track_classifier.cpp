@@ -265,12 +265,15 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // stays: the left foot's label on the right foot, no right foot at all and
   // the pelvis pulled 12 cm sideways (synthetic:still, full body). It gives
   // way, as a hand's across the body does, to a free foot clearly on its
-  // side. Only with a head to tell the sides by: the lower body's own yaw
-  // is no such guide (measured: lower body on synthetic:demo 14.9 -> 21.8 cm).
+  // side. In a model with a head, only once the head tells the sides; the
+  // lower body has only its own yaw to tell them by, and a flip at the turn
+  // to the camera left it side-on with the feet swapped for good (all clips,
+  // five heights: 8.8/16.3/7.5/10.0/23.6 -> 9.0/8.0/7.5/10.6/14.3 cm; in
+  // session 6 the same rule had cost demo 14.9 -> 21.8 cm, now 6.9 -> 7.0).
   const double foot_across = kFootClearlyAcross * size;
   for (FeatureRole role : {FeatureRole::LeftFoot, FeatureRole::RightFoot}) {
     const Track* held = trackOf(labels, tracks, role);
-    if (!head || !held || held->state != TrackState::Measured || sideOf(role, *held) >= -foot_across) continue;
+    if ((head_role && !head) || !held || held->state != TrackState::Measured || sideOf(role, *held) >= -foot_across) continue;
     const bool better_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
       return footCandidate(role, t, silent) && sideOf(role, t) > foot_across;
     });
