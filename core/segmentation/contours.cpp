@@ -15,6 +15,8 @@ constexpr std::uint8_t kOn = 1;          // a component pixel not on a followed 
 constexpr std::uint8_t kBorder = 2;      // OpenCV's 2
 constexpr std::uint8_t kRightBorder = 3; // OpenCV's -126
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the row scan reads words little-endian");
+
 bool isMark(std::uint8_t v) { return v >= kBorder; }
 bool isPositive(std::uint8_t v) { return v == kOn || v == kBorder; }  // > 0 as OpenCV's signed char
 
@@ -87,13 +89,20 @@ void ContourTracer::trace(const cv::Mat1b& image, cv::Point offset, std::vector<
     for (int x = 1;; ++x) {
       // Only where the value changes is there something to do: runs of one
       // value are skipped eight pixels at a time.
+      // (The first differing byte from the lowest set bit: little-endian.)
       const std::uint64_t same = 0x0101010101010101ull * prev;
+      bool found = false;
       for (; x + 8 <= w - 1; x += 8) {
         std::uint64_t eight;
         std::memcpy(&eight, row + x, sizeof eight);
-        if (eight != same) break;
+        if (eight != same) {
+          x += __builtin_ctzll(eight ^ same) / 8;
+          found = true;
+          break;
+        }
       }
-      while (x < w - 1 && row[x] == prev) ++x;
+      if (!found)
+        while (x < w - 1 && row[x] == prev) ++x;
       if (x >= w - 1) break;
       const std::uint8_t p = row[x];
       if (prev == kOff && p == kOn) {

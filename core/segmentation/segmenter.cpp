@@ -20,11 +20,15 @@ constexpr float kMaxPersonWidth = 2.5f;
 
 // The first u in [u, end) with a non-zero value, end if none; eight at a
 // time across the empty parts of a row.
+// (A word's first differing byte is its lowest set bit's: little-endian
+// x86, so the count of trailing zero bits / 8 says where, without a byte
+// loop whose exit mispredicts at every run end.)
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the byte scans read words little-endian");
 inline int nextNonZero(const std::uint8_t* labels, int u, int end) {
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
     std::memcpy(&eight, labels + u, sizeof eight);
-    if (eight != 0) break;
+    if (eight != 0) return u + __builtin_ctzll(eight) / 8;
   }
   while (u < end && labels[u] == 0) ++u;
   return u;
@@ -36,7 +40,7 @@ inline int lastNonZero(const std::uint8_t* row, int begin, int end) {
   for (; u - 8 >= begin; u -= 8) {
     std::uint64_t eight;
     std::memcpy(&eight, row + u - 8, sizeof eight);
-    if (eight != 0) break;
+    if (eight != 0) return u - 1 - __builtin_clzll(eight) / 8;
   }
   while (u > begin && row[u - 1] == 0) --u;
   return u - 1;
@@ -48,7 +52,7 @@ inline int runEnd(const std::uint8_t* row, int u, int end, std::uint8_t value) {
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
     std::memcpy(&eight, row + u, sizeof eight);
-    if (eight != same) break;
+    if (eight != same) return u + __builtin_ctzll(eight ^ same) / 8;
   }
   while (u < end && row[u] == value) ++u;
   return u;
@@ -265,6 +269,7 @@ void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& 
   row_.assign(static_cast<std::size_t>(w + 2 * k), 255);  // 255 beyond the border: it never wins a minimum
   row_min_.create(h, w);
   const int x0 = roi.x, x1 = roi.x + roi.width;
+  const int simd_end = x1 - x0 >= 16 ? x1 : x0;  // 16 at a time when there are 16 (outputs never alias inputs)
   // The columns the horizontal windows of [x0, x1) read, inside the frame.
   const int c0 = std::max(0, x0 - a), c1 = std::min(w, x1 - a + k - 1);
   const int y0 = std::max(0, roi.y - a), y1 = std::min(h, roi.y + roi.height - a + k);
@@ -275,7 +280,8 @@ void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& 
     auto* out = row_min_.ptr<std::uint8_t>(y);
     int u = x0;
 #if CV_SIMD128
-    for (; u + 16 <= x1; u += 16) {
+    for (; u < simd_end; u += 16) {
+      u = std::min(u, x1 - 16);  // the last block overlaps the one before it: the same values again
       cv::v_uint8x16 m = cv::v_load(r + u);
       for (int dx = 1; dx < k; ++dx) m = cv::v_min(m, cv::v_load(r + u + dx));
       cv::v_store(out + u, m);
@@ -297,7 +303,8 @@ void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& 
     auto* out = dst.ptr<std::uint8_t>(v);
     int u = x0;
 #if CV_SIMD128
-    for (; u + 16 <= x1; u += 16) {
+    for (; u < simd_end; u += 16) {
+      u = std::min(u, x1 - 16);
       cv::v_uint8x16 m = cv::v_setall_u8(255);
       for (int j = 0; j < n; ++j) m = cv::v_min(m, cv::v_load(rows[static_cast<std::size_t>(j)] + u));
       cv::v_store(out + u, m);
@@ -318,6 +325,7 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
   // sort per pixel (and without medianBlur's bordered copy for k > 5).
   const int w = src.cols, h = src.rows, a = k / 2;
   const int majority = k * k / 2;  // 255 when more than this many are 255
+  const int simd_end = w >= 16 ? w : 0;  // 16 at a time when there are 16 (outputs never alias inputs)
   column_counts_.resize(static_cast<std::size_t>(w + 2 * a));
   std::uint8_t* col = column_counts_.data() + a;
   std::array<const std::uint8_t*, 16> rows{};  // the window's rows, clamped (k <= 15)
@@ -327,7 +335,8 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
 #if CV_SIMD128
     // The k rows' counts summed in registers, 16 columns at a time (no
     // unsigned byte compare in SSE2 for GCC to vectorise the loop with).
-    for (; u + 16 <= w; u += 16) {
+    for (; u < simd_end; u += 16) {
+      u = std::min(u, w - 16);  // the last block overlaps the one before it: the same values again
       cv::v_uint8x16 count = cv::v_setzero_u8();
       for (int j = 0; j < k; ++j)  // count - 0xFF = count + 1 where the pixel is set
         count = cv::v_sub_wrap(count, cv::v_load(rows[static_cast<std::size_t>(j)] + u) != cv::v_setzero_u8());
@@ -348,7 +357,8 @@ void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
 #if CV_SIMD128
     // The window's k column counts summed in registers, 16 pixels at a time.
     const cv::v_uint8x16 vmajority = cv::v_setall_u8(static_cast<std::uint8_t>(majority));
-    for (; u + 16 <= w; u += 16) {
+    for (; u < simd_end; u += 16) {
+      u = std::min(u, w - 16);
       cv::v_uint8x16 sum = cv::v_load(col + u - a);
       for (int dx = 1 - a; dx <= a; ++dx) sum = cv::v_add_wrap(sum, cv::v_load(col + u + dx));
       cv::v_store(out + u, sum > vmajority);
