@@ -16,6 +16,10 @@ constexpr float kBucketWidth = 0.001f;  // metres per bucket (Dial queue)
 constexpr int kBridgeReach = 24;          // input pixels an island may be from the body
 constexpr std::size_t kMinIsland = 8;     // smaller islands are noise, not body parts
 
+// The bucket of a distance (through int: a float to size_t conversion costs
+// a compare and a branch).
+inline int bucketOf(float d) { return static_cast<int>(d / kBucketWidth); }
+
 int workingStep(int input_width, int working_width) {
   return std::max(1, input_width / std::max(1, working_width));
 }
@@ -181,6 +185,50 @@ void GeodesicMapper::run(GeodesicMap& out) {
     runBuckets(out);
 }
 
+// Of the `count` cells from `first` on one grid row, the first reached one
+// (a distance, finite) whose squared 3D distance to cell a is below `best`
+// and least; `best` becomes it. -1 (best unchanged) if none. What a scan
+// with "gap < best" finds: the first cell with the least gap, so four
+// gaps at a time (the scalar float operations per lane) give the same cell.
+// The last four may read up to three cells past the row: the grid's padding
+// and border row are there.
+static int nearestReachedInRow(const cv::Vec3f* pts, const float* dist, int a, int first, int count, float& best) {
+  int found = -1;
+  int k = 0;
+  const cv::Vec3f& pa = pts[a];
+#if CV_SIMD128
+  const cv::v_float32x4 ax = cv::v_setall_f32(pa[0]), ay = cv::v_setall_f32(pa[1]), az = cv::v_setall_f32(pa[2]);
+  const cv::v_float32x4 zero = cv::v_setzero_f32(), inf = cv::v_setall_f32(std::numeric_limits<float>::infinity());
+  const cv::v_int32x4 lane(0, 1, 2, 3);
+  for (; k < count; k += 4) {
+    const int b = first + k;
+    const cv::v_float32x4 d = cv::v_load(dist + b);
+    cv::v_float32x4 bx, by, bz;
+    cv::v_load_deinterleave(pts[b].val, bx, by, bz);
+    const cv::v_float32x4 gx = ax - bx, gy = ay - by, gz = az - bz;
+    const cv::v_float32x4 gap = gx * gx + gy * gy + gz * gz;  // Vec3f::dot's order
+    const cv::v_float32x4 reached = (d >= zero) & (d != inf) &
+                                    cv::v_reinterpret_as_f32(lane < cv::v_setall_s32(count - k));
+    const cv::v_float32x4 candidate = cv::v_select(reached, gap, inf);  // inf never wins: best starts finite
+    const float least = cv::v_reduce_min(candidate);
+    if (!(least < best)) continue;
+    best = least;
+    found = b + __builtin_ctz(static_cast<unsigned>(cv::v_signmask(candidate == cv::v_setall_f32(least))));
+  }
+#endif
+  for (; k < count; ++k) {
+    const int b = first + k;
+    if (dist[b] < 0 || std::isinf(dist[b])) continue;
+    const cv::Vec3f g = pa - pts[b];
+    const float gap = g.dot(g);
+    if (gap < best) {
+      best = gap;
+      found = b;
+    }
+  }
+  return found;
+}
+
 void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
   // An island (a hand in front of the body, a part cut off by its shadow) is
   // joined to the body by one edge: from its pixel nearest in 3D to a reached
@@ -226,19 +274,13 @@ void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
         for (std::size_t k = 0; k < island_.size(); k += sample) {
           const int a = island_[k];
           const int ax = a % stride - 1, ay = a / stride - 1;
-          for (int dy = -reach; dy <= reach; ++dy) {
-            if (ay + dy < 0 || ay + dy >= h) continue;
-            for (int dx = -reach; dx <= reach; ++dx) {
-              if (ax + dx < 0 || ax + dx >= w) continue;
-              const int b = a + dy * stride + dx;
-              if (dist[b] < 0 || std::isinf(dist[b])) continue;
-              const cv::Vec3f g = pts[a] - pts[b];
-              const float gap = g.dot(g);
-              if (gap < best) {
-                best = gap;
-                best_a = a;
-                best_b = b;
-              }
+          // The window clipped to the grid: the same cells in the same order.
+          const int dx0 = std::max(-reach, -ax), dx1 = std::min(reach, w - 1 - ax);
+          for (int dy = std::max(-reach, -ay); dy <= std::min(reach, h - 1 - ay); ++dy) {
+            const int b = nearestReachedInRow(pts, dist, a, a + dy * stride + dx0, dx1 - dx0 + 1, best);
+            if (b >= 0) {
+              best_a = a;
+              best_b = b;
             }
           }
         }
@@ -261,6 +303,8 @@ void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
 // of the Dijkstra's time. Each lane computes what the scalar code below
 // computes (the same float operations in the same order: the same distances);
 // the improved neighbours are then written and pushed in the scalar order.
+// Each lane's bucket (bucketOf: the same division and truncation) is worked
+// out here too, off the push's critical path.
 template <int N, class Push>
 static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int* pred,
                          const std::array<int, 8>& offsets, float max_dz, Push&& push) {
@@ -268,7 +312,9 @@ static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int
   const cv::Vec3f& p = pts[i];
   const cv::v_float32x4 px = cv::v_setall_f32(p[0]), py = cv::v_setall_f32(p[1]), pz = cv::v_setall_f32(p[2]);
   const cv::v_float32x4 vdi = cv::v_setall_f32(di), vmax_dz = cv::v_setall_f32(max_dz);
+  const cv::v_float32x4 bucket_width = cv::v_setall_f32(kBucketWidth);
   float nds[N];
+  int buckets[N];
   int improved = 0;  // bit k: neighbour k improves
 #pragma GCC unroll 2
   for (int g = 0; g < N; g += 4) {
@@ -281,6 +327,7 @@ static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int
     const cv::v_float32x4 nd = vdi + cv::v_sqrt(dx * dx + dy * dy + dz * dz);
     const cv::v_float32x4 ok = (dj > vdi) & (cv::v_abs(dz) <= vmax_dz) & (nd < dj);
     cv::v_store(nds + g, nd);
+    cv::v_store(buckets + g, cv::v_trunc(nd / bucket_width));
     improved |= cv::v_signmask(ok) << g;
   }
   while (improved != 0) {
@@ -289,7 +336,7 @@ static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int
     const int j = i + offsets[static_cast<std::size_t>(k)];
     dist[j] = nds[k];
     pred[j] = i;
-    push(j, nds[k]);
+    push(j, nds[k], buckets[k]);
   }
 }
 #else
@@ -313,7 +360,7 @@ static inline void relax(int i, float di, const cv::Vec3f* pts, float* dist, int
     if (nd < dj) {
       dist[j] = nd;
       pred[j] = i;
-      push(j, nd);
+      push(j, nd, bucketOf(nd));
     }
   }
 }
@@ -343,7 +390,7 @@ void GeodesicMapper::runHeap(GeodesicMap& out) {
     const auto [di, i] = heap_.back();
     heap_.pop_back();
     if (di > dist[i]) continue;  // stale entry: i was improved after this push
-    relax<N>(i, di, pts, dist, pred, offsets_, max_dz, [&](int j, float nd) {
+    relax<N>(i, di, pts, dist, pred, offsets_, max_dz, [&](int j, float nd, int) {
       heap_.emplace_back(nd, j);
       std::push_heap(heap_.begin(), heap_.end(), cmp);
     });
@@ -367,8 +414,6 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
   auto* dist = out.distance_padded.ptr<float>(0);
   auto* pred = out.predecessor_padded.ptr<int>(0);
   const float max_dz = static_cast<float>(params_.geodesic.max_z_dist);
-  // (through int: a float to size_t conversion costs a compare and a branch)
-  const auto bucketOf = [](float d) { return static_cast<std::size_t>(static_cast<int>(d / kBucketWidth)); };
   // Entries are appended at a bucket's tail and read from its head: each
   // bucket is visited first in, first out, including nodes pushed into the
   // bucket being visited (edges shorter than a bucket).
@@ -378,8 +423,8 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
   std::size_t used = 0;
   std::size_t top = 0;  // one past the highest used bucket
   if (queued_in_.size() != grid) queued_in_.assign(grid, -1);  // -1 everywhere after every run
-  const auto push = [&](int j, float nd) {
-    const std::size_t b = bucketOf(nd);
+  const auto push = [&](int j, float, int bucket) {
+    const auto b = static_cast<std::size_t>(bucket);
     // Already waiting in this bucket: that entry reads the improved distance
     // when it is popped, so a second one would only repeat its expansion.
     if (queued_in_[static_cast<std::size_t>(j)] == static_cast<int>(b)) return;
@@ -400,17 +445,19 @@ void GeodesicMapper::runBuckets(GeodesicMap& out) {
   };
   std::size_t first = std::numeric_limits<std::size_t>::max();
   for (const int seed : seeds_) {
-    push(seed, dist[seed]);
-    first = std::min(first, bucketOf(dist[seed]));
+    push(seed, dist[seed], bucketOf(dist[seed]));
+    first = std::min(first, static_cast<std::size_t>(bucketOf(dist[seed])));
   }
   for (std::size_t cur = first; cur < top; ++cur) {
     // relax() may append to this very bucket: read the next link only after it.
     for (int e = bucket_head_[cur]; e >= 0; e = entries_[static_cast<std::size_t>(e)].next) {
       const int i = entries_[static_cast<std::size_t>(e)].node;
-      const float di = dist[i];
-      if (bucketOf(di) != cur) continue;  // stale: improved into a bucket already handled
+      // Stale: improved into a bucket already handled. A node's queued_in_
+      // is -1 or its distance's bucket, so this is "bucketOf(dist[i]) != cur"
+      // without the division.
+      if (queued_in_[static_cast<std::size_t>(i)] != static_cast<int>(cur)) continue;
       queued_in_[static_cast<std::size_t>(i)] = -1;  // improved again after this, it is pushed again
-      relax<N>(i, di, pts, dist, pred, offsets_, max_dz, push);
+      relax<N>(i, dist[i], pts, dist, pred, offsets_, max_dz, push);
     }
     bucket_head_[cur] = bucket_tail_[cur] = -1;  // empty for the next run
   }
