@@ -93,8 +93,10 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   const int rw = std::max(1, params_.iso_patch_resizing.width);
   const int rh = std::max(1, params_.iso_patch_resizing.height);
   out.patches.create(rh, rw);
-  fillMat(out.patches, -1);
-  if (!map.valid()) return;
+  if (!map.valid()) {
+    fillMat(out.patches, -1);
+    return;
+  }  // (else every cell is written from the labels below)
 
   out.has_torso = true;
   out.torso = map.pointAt(map.source.x, map.source.y);
@@ -115,8 +117,9 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   // Bands and patch labels on a grid with a one-cell border off the body
   // (band -1), so the flood below needs no bounds checks.
   const int ps = rw + 2;
-  bands_.create(rh + 2, ps);
-  fillMat(bands_, -1);
+  bands_.create(rh + 2, ps);  // the border here, the inside row by row below
+  std::fill_n(bands_.ptr<int>(0), ps, -1);
+  std::fill_n(bands_.ptr<int>(rh + 1), ps, -1);
   labels_.assign(static_cast<std::size_t>(ps) * static_cast<std::size_t>(rh + 2), -1);
   // The smoothed distances on the same padded grid, so the flood reads them
   // by cell index (no division back to x and y per cell).
@@ -125,6 +128,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
     const auto* r = resized_.ptr<float>(y);
     const auto* s = smoothed_.ptr<float>(y);
     auto* b = bands_.ptr<int>(y + 1) + 1;
+    b[-1] = b[rw] = -1;
     std::copy_n(s, rw, smoothed_padded_.ptr<float>(y + 1) + 1);
     int x = 0;
 #if CV_SIMD128
