@@ -1,6 +1,8 @@
 // The Fitting module: skeleton models, kinematics, minimisers, classification
 // and the fitted skeleton on synthetic and real frames.
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -630,19 +632,26 @@ TEST(SkeletonFitting, AWiderTrackingSearchRadiusKeepsTheFit) {
   }
 }
 
+// The lower body's scores for `names` on synthetic:still once the person
+// stands (frame 120 on), each joint seen on at least 40 frames.
+std::vector<JointScore> standingLowerBody(std::initializer_list<std::string_view> names) {
+  ParamSet params;
+  params.fitting.skeleton = "lower";
+  std::vector<JointScore> out;
+  for (const JointScore& j : scoreClip("still", params, 120).joints)
+    if (std::find(names.begin(), names.end(), j.name) != names.end()) {
+      EXPECT_GT(j.visible, 40) << j.name;
+      out.push_back(j);
+    }
+  EXPECT_EQ(out.size(), names.size());
+  return out;
+}
+
 // The lower body has no head to hold its size up: without the size prior
 // it shrank to the limit (0.75) on a person standing still, the pelvis and
 // hips 25-28 cm off, the torso 33 cm (measured with the prior: 9-15 cm).
 TEST(SkeletonFitting, TheLowerBodyKeepsItsSize) {
-  ParamSet params;
-  params.fitting.skeleton = "lower";
-  const EvalSummary e = scoreClip("still", params, 120);
-  for (const auto& j : e.joints) {
-    if (j.name != "pelvis" && j.name != "left_hip" && j.name != "right_hip") continue;
-    SCOPED_TRACE(j.name);
-    EXPECT_GT(j.visible, 40);
-    EXPECT_LT(100 * j.meanError(), 16.0);
-  }
+  for (const JointScore& j : standingLowerBody({"pelvis", "left_hip", "right_hip"})) EXPECT_LT(100 * j.meanError(), 16.0) << j.name;
 }
 
 // The knees' path (the foot's, from the toes, cut at half its length)
@@ -650,15 +659,8 @@ TEST(SkeletonFitting, TheLowerBodyKeepsItsSize) {
 // Standing (from frame 120), medians before: knees 5.3 and 5.8 cm, torso
 // 10.7; with the pull along the path dropped past its end 4.4, 4.1, 8.4.
 TEST(SkeletonFitting, TheKneesAreNotDrawnDownTheirFootsPath) {
-  ParamSet params;
-  params.fitting.skeleton = "lower";
-  const EvalSummary e = scoreClip("still", params, 120);
-  for (const auto& j : e.joints) {
-    if (j.name != "left_knee" && j.name != "right_knee" && j.name != "torso") continue;
-    SCOPED_TRACE(j.name);
-    EXPECT_GT(j.visible, 40);
-    EXPECT_LT(100 * j.medianError(), j.name == "torso" ? 9.5 : 5.0);
-  }
+  for (const JointScore& j : standingLowerBody({"left_knee", "right_knee", "torso"}))
+    EXPECT_LT(100 * j.medianError(), j.name == "torso" ? 9.5 : 5.0) << j.name;
 }
 
 // The lower body has no head to tell the sides by: at 1.70 m the feet's
