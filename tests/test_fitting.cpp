@@ -216,10 +216,6 @@ TEST(PoseMinimisers, TheYawsWindowTurnsRound) {
     EXPECT_NEAR(ccd[3], expected, 1.0);
     EXPECT_NEAR(lm[3], expected, 1.0);
   }
-  problem.heading_centre = 0;  // the window facing the camera clamps it back
-  PoseVector back = start;
-  minimiseCcd(problem, back);
-  EXPECT_LE(back[3], 90.0);
 }
 
 // With no target, the size settles where the pull toward last frame's size

@@ -154,7 +154,7 @@ TEST(Segmentation, AUserCutInTwoStaysOneUser) {
     seg.process(whole, kCamera, out);
     ASSERT_EQ(out.users.size(), 1u);
     const int id = out.user_id;
-    seg.process(person(lower_mm), kCamera, out);  // the band has no reading: two pieces
+    seg.process(person(lower_mm), kCamera, out);  // the band reads the wall: two pieces
     ASSERT_GE(out.contours.size(), 2u);
     EXPECT_EQ(out.user_id, id);
     EXPECT_EQ(out.user_mask(30, 75), 255);
@@ -163,6 +163,7 @@ TEST(Segmentation, AUserCutInTwoStaysOneUser) {
       EXPECT_EQ(out.user_map(90, 75), id);
       EXPECT_EQ(out.user_mask(90, 75), 255);
       EXPECT_EQ(out.users[0].pixels, cv::countNonZero(out.user_mask));
+      EXPECT_TRUE(out.users[0].box.contains({75, 12}) && out.users[0].box.contains({75, 108}));  // both pieces
     } else {
       EXPECT_EQ(out.users.size(), 2u);
       EXPECT_NE(out.user_map(90, 75), id);

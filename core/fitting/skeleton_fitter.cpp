@@ -145,8 +145,11 @@ void SkeletonFitter::updateWalk(const FeatureSet& features, const std::vector<Ei
   // The body's motion: the mean of the user's points, which no single
   // pixel's depth moves (the torso point jumps 10-15 cm when it falls on a
   // swinging arm, which reads as walking away for a few frames).
-  if (points.empty()) {
+  if (points.empty()) {  // a gap: the motion starts again after it
     state_.has_body = false;
+    state_.body_walk.setZero();
+    state_.body_rise = 0;
+    state_.away_frames = 0;
     return;
   }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -292,6 +295,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   out.verdicts.clear();
   out.pose.clear();
   out.energy = 0;
+  out.yaw_window_centre = 0;
   out.iterations = 0;
   out.joints = unfitted_joints_;  // names and bones; assigning reuses the storage
 
@@ -302,8 +306,13 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   }
   if (state_.engaged && in.segment.user_id != state_.user_id) state_ = {};
   // A state restored from another model (the skeleton changed while paused)
-  // has a pose of another length: start again.
+  // has a pose of another length, or, waiting, labels of roles this model
+  // lacks: start again.
   if (state_.engaged && state_.pose.size() != kinematics_->size()) state_ = {};
+  if (!state_.engaged && std::any_of(state_.labels.begin(), state_.labels.end(), [&](const auto& l) {
+        return std::find(roles_.begin(), roles_.end(), l.second) == roles_.end();
+      }))
+    state_ = {};
 
   const SkeletonKinematics& kin = *kinematics_;
   bool first = false;
@@ -494,6 +503,7 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
   for (const auto& [id, role] : state_.labels) out.labels.push_back({id, featureRoleName(role)});
   out.pose.assign(state_.pose.data(), state_.pose.data() + state_.pose.size());  // reuses the storage
   out.size = static_cast<float>(state_.pose[kinematics_->sizeIndex()]);
+  out.yaw_window_centre = static_cast<float>(state_.heading_centre);
   out.fitted = true;
 }
 

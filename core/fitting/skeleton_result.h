@@ -115,6 +115,7 @@ struct SkeletonResult {
   std::vector<TrackVerdict> verdicts;  // one per track of the frame, in its order
   std::vector<double> pose;    // the fitted pose (SkeletonKinematics' order, size last); empty unfitted
   float size = 1;              // overall scale of the skeleton (1 = reference body)
+  float yaw_window_centre = 0; // the root yaw's limits are shifted by it (degrees; 180: back to the camera)
   float energy = 0;            // the minimiser's final energy
   int iterations = 0;          // minimiser iterations spent this frame
 

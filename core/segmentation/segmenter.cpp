@@ -432,13 +432,14 @@ void Segmenter::assignIds(int n) {
     const auto most = std::max_element(overlap.begin() + 1, overlap.end());
     if (*most == 0 || 2 * *most < candidates_[static_cast<std::size_t>(c)].pixels) continue;
     const int id = static_cast<int>(most - overlap.begin());
-    for (int m = 0; m < n; ++m)
-      if (done[static_cast<std::size_t>(m)] && joined_[static_cast<std::size_t>(m)] < 0 &&
-          candidates_[static_cast<std::size_t>(m)].id == id &&
-          std::abs(median_z_[static_cast<std::size_t>(m)] - median_z_[static_cast<std::size_t>(c)]) < kSplitPieceDepth) {
+    for (int m = 0; m < n; ++m) {
+      if (!done[static_cast<std::size_t>(m)] || candidates_[static_cast<std::size_t>(m)].id != id) continue;
+      if (std::abs(median_z_[static_cast<std::size_t>(m)] - median_z_[static_cast<std::size_t>(c)]) < kSplitPieceDepth) {
         joined_[static_cast<std::size_t>(c)] = m;
         candidates_[static_cast<std::size_t>(c)].id = id;
       }
+      break;  // matched ids are unique
+    }
   }
   for (int c = 0; c < n; ++c) {
     if (done[static_cast<std::size_t>(c)] || joined_[static_cast<std::size_t>(c)] >= 0) continue;
@@ -640,6 +641,7 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     if (m < 0) continue;
     auto& piece = candidates_[static_cast<std::size_t>(c)];
     candidates_[static_cast<std::size_t>(m)].pixels += piece.pixels;
+    candidates_[static_cast<std::size_t>(m)].on_floor |= piece.on_floor;
     sum_u_[static_cast<std::size_t>(m)] += sum_u_[static_cast<std::size_t>(c)];
     sum_v_[static_cast<std::size_t>(m)] += sum_v_[static_cast<std::size_t>(c)];
     id_of_label_[static_cast<std::size_t>(c + 1)] = piece.id;

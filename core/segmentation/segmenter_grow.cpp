@@ -24,7 +24,9 @@ cv::Rect Segmenter::growUser(const UserInfo& user, const UserSegment& out, const
   const double low_m = params_.segmentation.grow_threshold, high_m = params_.segmentation.threshold;
   if (user.contour < 0 || background.size() != depth.size() || !(low_m > 0) || !(low_m < high_m)) return {};
   std::uint8_t label = 0;
-  for (int c = 0; c < kMaxUsers; ++c)
+  // This frame's candidates come first in the table; later entries are stale
+  // (an earlier frame's) and may name the same contour index.
+  for (int c = 0; c < kMaxUsers && label == 0; ++c)
     if (candidates_[static_cast<std::size_t>(c)].contour == user.contour) label = static_cast<std::uint8_t>(c + 1);
   if (label == 0) return {};
   const int low = static_cast<int>(std::lround(low_m * 1000.0));

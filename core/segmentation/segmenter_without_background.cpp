@@ -113,6 +113,7 @@ int Segmenter::joinStackedPieces(const UserSegment& out, int n) {
       candidates_[static_cast<std::size_t>(n)] = UserInfo{.contour = upper.contour, .on_floor = true};
       overlap_[static_cast<std::size_t>(n)].fill(0);
       sum_u_[static_cast<std::size_t>(n)] = sum_v_[static_cast<std::size_t>(n)] = 0;
+      median_z_[static_cast<std::size_t>(n)] = upper.shape.median_depth;
       ++n;
       legs.contour = upper.contour = -1;
       break;

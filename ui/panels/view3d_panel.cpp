@@ -285,9 +285,11 @@ void View3DPanel::updateLimits(const SkeletonResult& skeleton) {
           const glm::vec3 color = axisColor(d.kind);
           constexpr int kSegments = 24;
           const double radius = 0.4 * length;
+          // The root's yaw window turns round while the back is to the camera.
+          const double shift = j == 0 && d.kind == DofKind::RotateY ? skeleton.yaw_window_centre : 0.0;
           glm::vec3 previous{};
           for (int s = 0; s <= kSegments; ++s) {
-            const double angle = d.min + (d.max - d.min) * s / kSegments;
+            const double angle = shift + d.min + (d.max - d.min) * s / kSegments;
             const glm::vec3 p = toGlm(centre + radius * (parent * before * SkeletonKinematics::rotation(d.kind, angle) * tail));
             if (s > 0) {
               lines.push_back({previous, color});
