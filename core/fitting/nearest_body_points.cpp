@@ -154,12 +154,12 @@ bool NearestBodyPoints::meanNearestOnPath(int slot, const Eigen::Vector3f& query
   PointIndex& path = paths_[slot];
   if (!meanNearest(path, query, mean)) return false;
   if (!free_past_end) return true;
-  // A query beyond the cut end (its neighbours reach the last point kept)
-  // would be drawn back along the path to that end, which lies wherever
-  // the cut factor put it, not where the joint is: a knee below the cut
-  // of its foot's path was pulled down, the lower body with it. There the
-  // path only tells the joint's sideways place: the pull along the end's
-  // direction toward the centre is dropped.
+  // A query at or past the cut end (its neighbours reach the last point
+  // kept) would be drawn back along the path toward that end, which lies
+  // wherever the cut factor put it, not where the joint is: a knee past the
+  // cut of its foot's path was pulled down, the lower body with it. There
+  // the path only tells the joint's sideways place: the part of the pull
+  // that points back along the end's direction is dropped.
   const int last = path.count() - 1;
   if (std::find(indices_.begin(), indices_.end(), last) == indices_.end()) return true;
   const Eigen::Vector3f end = path.point(last);
