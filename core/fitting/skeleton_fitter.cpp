@@ -27,6 +27,9 @@ constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
 Eigen::Vector3d toDouble(const Eigen::Vector3f& v) { return v.cast<double>(); }
 
+// The same facing as `yaw` (degrees), the turn nearest `centre` (270 is -90).
+double nearestTurn(double yaw, double centre) { return yaw + 360 * std::round((centre - yaw) / 360); }
+
 // A body surface point moved `depth` metres further along its camera ray:
 // joints lie inside the body, behind the surface the camera sees.
 Eigen::Vector3d behindSurface(const Eigen::Vector3f& surface, double depth) {
@@ -113,6 +116,7 @@ void SkeletonFitter::setParams(const Params& params) {
     // The model's output joints (hidden pivots left out, bones renumbered)
     // and its effector roles, once per model rather than per frame.
     roles_ = model.roles();
+    head_role_ = std::find(roles_.begin(), roles_.end(), FeatureRole::Head) != roles_.end();
     yaw_dof_ = -1;
     for (int i = 0; i < kinematics_->sizeIndex() && yaw_dof_ < 0; ++i)
       if (kinematics_->dofJoint(i) == 0 && kinematics_->dof(i).kind == DofKind::RotateY) yaw_dof_ = i;
@@ -187,8 +191,7 @@ void SkeletonFitter::updateHeading(PoseProblem& problem) {
   else if (centre != 0 && body_walking && std::abs(body_yaw) < 180 - kWalkingNotAway)
     centre = 0;
   if (centre != state_.heading_centre) {
-    double& yaw = state_.pose[yaw_dof_];
-    yaw += 360 * std::round((centre - yaw) / 360);  // the same facing nearest the new centre (270 is -90)
+    state_.pose[yaw_dof_] = nearestTurn(state_.pose[yaw_dof_], centre);
     state_.heading_centre = centre;
   }
   problem.heading_centre = state_.heading_centre;
@@ -199,8 +202,7 @@ void SkeletonFitter::updateHeading(PoseProblem& problem) {
     // pull goes to its nearest limit, side-on (a model free to turn round
     // flips front for back on still people; measured against no pull there:
     // better on synthetic:turn and demo, worse on walk).
-    const double walk_yaw = facingAlong(state_.walk);
-    const double heading = walk_yaw + 360 * std::round((problem.heading_centre - walk_yaw) / 360);
+    const double heading = nearestTurn(facingAlong(state_.walk), problem.heading_centre);
     problem.heading = std::clamp(heading, problem.dofMin(yaw_dof_), problem.dofMax(yaw_dof_));
     problem.heading_weight = kHeadingWeight;
   }
@@ -326,11 +328,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     if (in.segment.user_id != state_.user_id) state_ = {.user_id = in.segment.user_id};
     classifier_.classify(roles_, in.features, in.tracks, 1.0, Eigen::Vector3d(0, 0, -1), state_.labels,
                          &out.verdicts);
-    const bool head_role = std::find(roles_.begin(), roles_.end(), FeatureRole::Head) != roles_.end();
-    const auto labelled = [&](FeatureRole r) {
-      return std::any_of(state_.labels.begin(), state_.labels.end(), [&](const auto& l) { return l.second == r; });
-    };
-    if (state_.labels.empty() || (head_role && !labelled(FeatureRole::Head))) {
+    if (state_.labels.empty() || (head_role_ && !hasRole(state_.labels, FeatureRole::Head))) {
       for (const auto& [id, role] : state_.labels) out.labels.push_back({id, featureRoleName(role)});
       return;
     }

@@ -127,6 +127,7 @@ class SkeletonFitter {
   std::unique_ptr<SkeletonKinematics> kinematics_;
   std::unique_ptr<PoseProblem> problem_;
   std::vector<FeatureRole> roles_;             // the model's end effectors
+  bool head_role_ = false;                     // one of them is the head
   int yaw_dof_ = -1;                           // the root's yaw
   std::vector<SkeletonJoint> unfitted_joints_;  // the model's output joints, not yet placed
   TrackClassifier classifier_;

@@ -6,6 +6,11 @@
 #include <Eigen/Geometry>
 
 namespace opensf {
+
+bool hasRole(const TrackLabels& labels, FeatureRole role) {
+  return std::any_of(labels.begin(), labels.end(), [role](const auto& l) { return l.second == role; });
+}
+
 namespace {
 
 const Track* findTrack(const std::vector<Track>& tracks, int id) {
@@ -16,10 +21,6 @@ const Track* findTrack(const std::vector<Track>& tracks, int id) {
 
 bool labelled(const TrackLabels& labels, int id) {
   return std::any_of(labels.begin(), labels.end(), [id](const auto& l) { return l.first == id; });
-}
-
-bool hasRole(const TrackLabels& labels, FeatureRole role) {
-  return std::any_of(labels.begin(), labels.end(), [role](const auto& l) { return l.second == role; });
 }
 
 const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks, FeatureRole role) {

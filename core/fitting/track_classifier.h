@@ -26,6 +26,7 @@
 namespace opensf {
 
 using TrackLabels = std::vector<std::pair<int, FeatureRole>>;  // track id -> role
+bool hasRole(const TrackLabels& labels, FeatureRole role);
 
 class TrackClassifier {
  public:
