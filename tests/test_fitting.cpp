@@ -695,6 +695,58 @@ TEST(SkeletonFitting, WalkingInTheSkeletonWaitsForTheHead) {
   EXPECT_GT(fitted, 100);
 }
 
+// Walking in, the head shows about ten frames before its track has lived the
+// head's lifetime. A young head (TrackClassifier::kYoungHeadAge frames) starts
+// the skeleton, reported inferred until the lifetime; at 1.90 m a young id
+// moved to the shoulder and took the label with it (held: 1.90 m, 6.2 ->
+// 6.9 cm), so a young label is chosen again each frame.
+TEST(SkeletonFitting, WalkingInTheHeadIsShownBeforeItsLifetime) {
+  for (const double height : {1.75, 1.90}) {
+    SCOPED_TRACE(height);
+    ParamSet params;
+    params.synthetic.height = height;
+    int inferred_heads = 0, first_tracked_head = -1;
+    test::runPipeline("synthetic:still", params, [&](const FrameResult& r) {
+      if (!r.skeleton.fitted) return true;
+      const SkeletonJoint* head = r.skeleton.find("head");
+      const JointTruth* truth = truthOf(r, "head");
+      if (head->state == JointState::Tracked) {
+        first_tracked_head = r.index;
+        return false;
+      }
+      EXPECT_EQ(head->state, JointState::Inferred) << "frame " << r.index;
+      EXPECT_LT((head->position - truth->position).norm(), 0.10) << "frame " << r.index;
+      ++inferred_heads;
+      return true;
+    });
+    EXPECT_GE(inferred_heads, 5);  // 7 at 1.75 m (frames 40-46), 10 at 1.90
+    EXPECT_GT(first_tracked_head, 0);
+  }
+}
+
+// A hand no track has been labelled with yet is not made up (inferred):
+// walking in side-on,
+// the far hand hung in front of the torso in the pose, and the hands'
+// extrapolator (foremost body point) put it on the near side, 57-61 cm off
+// (synthetic:still, frames 47-50).
+TEST(SkeletonFitting, AHandNotSeenYetIsNotMadeUp) {
+  for (const double height : {1.75, 1.90}) {
+    SCOPED_TRACE(height);
+    ParamSet params;
+    params.synthetic.height = height;
+    test::runPipeline("synthetic:still", params, [&](const FrameResult& r) {
+      if (r.index > 70) return false;
+      for (const char* name : {"left_hand", "right_hand"}) {
+        const SkeletonJoint* hand = r.skeleton.find(name);
+        const JointTruth* truth = truthOf(r, name);
+        if (!r.skeleton.fitted || hand->state != JointState::Inferred || !truth->visible) continue;
+        EXPECT_LT((hand->position - truth->position).norm(), 0.30) << name << ", frame " << r.index;
+      }
+      return true;
+    });
+  }
+}
+
 // Regression guards at the accuracy reached (see docs/accuracy.md), not the
 // issue's targets, which are not met yet. Detection is below 100% because the
 // skeleton waits for the head while the person walks in (4-5% of frames).

@@ -1,6 +1,7 @@
 // The classifier's verdicts on hand-made tracks: for each reason a track gets
 // or misses a role, the verdict names the check and the numbers it compared,
 // and recording the verdicts changes no decision.
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -61,12 +62,12 @@ TrackClassifier classifier(bool by_motion = false) {
 
 // Classifies with and without verdicts: the labels must agree.
 Classified classify(const TrackClassifier& c, const std::string_view model, const std::vector<Track>& tracks,
-             const FeatureSet& features = torsoOnly(), TrackLabels labels = {}) {
+             const FeatureSet& features = torsoOnly(), TrackLabels labels = {}, const HeadCues& cues = {}) {
   const std::vector<FeatureRole> roles = skeletonModel(model).roles();
   TrackLabels without = labels;
-  c.classify(roles, features, tracks, 1.0, kFacingCamera, without);
+  c.classify(roles, features, tracks, 1.0, kFacingCamera, without, nullptr, cues);
   Classified run{std::move(labels), {}};
-  c.classify(roles, features, tracks, 1.0, kFacingCamera, run.labels, &run.verdicts);
+  c.classify(roles, features, tracks, 1.0, kFacingCamera, run.labels, &run.verdicts, cues);
   EXPECT_EQ(run.labels, without) << "recording the verdicts changed a decision";
   EXPECT_EQ(run.verdicts.size(), tracks.size());
   return run;
@@ -354,6 +355,51 @@ TEST(HeadLabel, ABumpJustAboveTheTorsoIsNotTheHead) {
   EXPECT_EQ(bump.reason, R::NotAboveTorso);
   EXPECT_NEAR(bump.value, 0.05, 1e-6);
   EXPECT_NEAR(bump.limit, 0.3, 1e-6);
+}
+
+// Walking in, the head shows about ten frames before it has lived the head's
+// lifetime. While no skeleton is fitted, a head track kYoungHeadAge frames old
+// may start one; the hands wait for a head that has lived the lifetime.
+TEST(HeadLabel, AYoungHeadStartsTheSkeletonAndTheHandsWaitForItsLifetime) {
+  const Track hand = track(2, {-0.6f, -0.1f, 0}, 20, 0.7f);
+  const auto run = [&](int head_age, bool waiting) {
+    return classify(classifier(), "upper", {track(1, {0.0f, -0.6f, 0.05f}, head_age), hand}, torsoOnly(), {},
+                    {.waiting = waiting});
+  };
+  EXPECT_EQ(run(TrackClassifier::kYoungHeadAge, false).check(1, Role::Head).reason, R::TooYoung);
+  EXPECT_EQ(run(TrackClassifier::kYoungHeadAge - 1, true).check(1, Role::Head).reason, R::TooYoung);
+  const Classified young = run(TrackClassifier::kYoungHeadAge, true);
+  EXPECT_EQ(young.labels, (TrackLabels{{1, Role::Head}}));
+  EXPECT_EQ(young.check(2, Role::RightHand).reason, R::WaitsForHead);
+  const Classified old = run(10, true);  // head.min_lifetime
+  EXPECT_EQ(roleOf(old.labels, 2), Role::RightHand);
+}
+
+// A head label younger than the lifetime is chosen again each frame, the
+// highest young candidate: walking in at 1.90 m the tracker moved the young
+// head's id to the shoulder, the label went with it and the head's own new
+// track became a hand (synthetic:still, 95 cm off). At the lifetime it stays.
+TEST(HeadLabel, AYoungHeadLabelIsChosenAgainEachFrame) {
+  const auto head = [&](int shoulder_age) {
+    const std::vector<Track> tracks = {track(1, {0.1f, -0.42f, 0.05f}, shoulder_age),
+                                       track(2, {0.0f, -0.5f, 0.02f}, TrackClassifier::kYoungHeadAge)};
+    return classify(classifier(), "upper", tracks, torsoOnly(), {{1, Role::Head}}).labels;
+  };
+  EXPECT_EQ(roleOf(head(6), 2), Role::Head);
+  EXPECT_EQ(roleOf(head(10), 1), Role::Head);
+}
+
+// Side-on, the torso point (the surface under the mask's centroid) lies on
+// the near arm, 0.2-0.25 m in front of the head: the head's XZ distance takes
+// its depth from the mean of the body's points instead.
+TEST(HeadLabel, TheHeadsDepthIsMeasuredFromTheBodysMean) {
+  const std::vector<Track> tracks = {track(1, {0.05f, -0.6f, 0.3f})};
+  const Classified torso_point = classify(classifier(), "upper", tracks);
+  EXPECT_EQ(torso_point.check(1, Role::Head).reason, R::TooFarXZ);
+  const Classified body_mean =
+      classify(classifier(), "upper", tracks, torsoOnly(), {}, {.body_depth = kTorso.z() + 0.26f});
+  EXPECT_EQ(roleOf(body_mean.labels, 1), Role::Head);
+  EXPECT_NEAR(body_mean.check(1, Role::Head).value, std::hypot(0.05, 0.04), 1e-5);
 }
 
 }  // namespace

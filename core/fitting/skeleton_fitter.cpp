@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/util/error.h"
 
@@ -139,7 +140,7 @@ void SkeletonFitter::setParams(const Params& params) {
                       f.nn_geo_cutoff_factor});
 }
 
-void SkeletonFitter::updateWalk(const FeatureSet& features, const std::vector<Eigen::Vector3f>& points) {
+void SkeletonFitter::updateWalk(const FeatureSet& features, const std::optional<Eigen::Vector3f>& body) {
   if (state_.has_torso) {
     const Eigen::Vector3f step = features.torso - state_.torso;
     state_.walk = (1 - kWalkSmoothing) * state_.walk + kWalkSmoothing * Eigen::Vector2f(step.x(), step.z());
@@ -149,22 +150,19 @@ void SkeletonFitter::updateWalk(const FeatureSet& features, const std::vector<Ei
   // The body's motion: the mean of the user's points, which no single
   // pixel's depth moves (the torso point jumps 10-15 cm when it falls on a
   // swinging arm, which reads as walking away for a few frames).
-  if (points.empty()) {  // a gap: the motion starts again after it
+  if (!body) {  // a gap: the motion starts again after it
     state_.has_body = false;
     state_.body_walk.setZero();
     state_.body_rise = 0;
     state_.away_frames = 0;
     return;
   }
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const auto& p : points) sum += p.cast<double>();
-  const Eigen::Vector3f body = (sum / static_cast<double>(points.size())).cast<float>();
   if (state_.has_body) {
-    const Eigen::Vector3f step = body - state_.body;
+    const Eigen::Vector3f step = *body - state_.body;
     state_.body_walk = (1 - kWalkSmoothing) * state_.body_walk + kWalkSmoothing * Eigen::Vector2f(step.x(), step.z());
     state_.body_rise = (1 - kWalkSmoothing) * state_.body_rise + kWalkSmoothing * step.y();
   }
-  state_.body = body;
+  state_.body = *body;
   state_.has_body = true;
 }
 
@@ -239,16 +237,24 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
         const Track* track = labelledTrack(in.tracks, def.role);
         if (track && track->state == TrackState::Measured) {
           t = {true, true, behindSurface(track->position, def.radius * size), kFeatureWeight};
-          evidence_[j] = Evidence::Measured;
+          // A head younger than its lifetime (it started the skeleton:
+          // HeadCues::waiting) is not yet the manual's head: inferred.
+          const bool young_head =
+              def.role == FeatureRole::Head && track->age < params_.classifiers.head_min_lifetime;
+          evidence_[j] = young_head ? Evidence::Extrapolated : Evidence::Measured;
           break;
         }
         // Extrapolators: the head goes to the topmost, a hand in front of the
-        // body to the foremost of its nearest body points.
+        // body to the foremost of its nearest body points. Only a hand seen
+        // before: walking in side-on, the far hand not yet labelled hangs in
+        // front of the torso in the pose and went to the near side's points
+        // (synthetic:still, frames 47-50: 57-61 cm off).
         const Eigen::Vector3f tip = posed.tip[j].cast<float>();
+        const bool seen = (state_.seen_roles >> static_cast<unsigned>(def.role)) & 1u;
         if (def.role == FeatureRole::Head && nearest_.topmostNearInCloud(tip, found)) {
           t = {true, true, toDouble(found), kExtrapolatedWeight};
           evidence_[j] = Evidence::Extrapolated;
-        } else if ((def.role == FeatureRole::LeftHand || def.role == FeatureRole::RightHand) &&
+        } else if ((def.role == FeatureRole::LeftHand || def.role == FeatureRole::RightHand) && seen &&
                    posed.position[j].z() < torso.z() &&
                    nearest_.foremostNearInCloud(posed.position[j].cast<float>(), found)) {
           t = {true, false, behindSurface(found, 0.02 * size), kExtrapolatedWeight};
@@ -316,6 +322,15 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
       }))
     state_ = {};
 
+  std::optional<Eigen::Vector3f> body;  // the mean of the user's points
+  if (!in.segment.points.empty()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto& p : in.segment.points) sum += p.cast<double>();
+    body = (sum / static_cast<double>(in.segment.points.size())).cast<float>();
+  }
+  HeadCues cues;
+  if (body) cues.body_depth = body->z();
+
   const SkeletonKinematics& kin = *kinematics_;
   bool first = false;
   if (!state_.engaged) {
@@ -326,8 +341,10 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     // and the head where the model has one (the manual's fitting waits
     // for the head and both hands).
     if (in.segment.user_id != state_.user_id) state_ = {.user_id = in.segment.user_id};
+    cues.waiting = true;
     classifier_.classify(roles_, in.features, in.tracks, 1.0, Eigen::Vector3d(0, 0, -1), state_.labels,
-                         &out.verdicts);
+                         &out.verdicts, cues);
+    cues.waiting = false;
     if (state_.labels.empty() || (head_role_ && !hasRole(state_.labels, FeatureRole::Head))) {
       for (const auto& [id, role] : state_.labels) out.labels.push_back({id, featureRoleName(role)});
       return;
@@ -336,12 +353,13 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     state_.pose = kin.restPose(behindSurface(in.features.torso, 0.1), 1.0);
     first = true;
   }
-  updateWalk(in.features, in.segment.points);
+  updateWalk(in.features, body);
   PoseProblem& problem = *problem_;
   updateHeading(problem);
   const double size = state_.pose[kin.sizeIndex()];
   classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels,
-                        &out.verdicts);
+                        &out.verdicts, cues);
+  for (const auto& l : state_.labels) state_.seen_roles |= 1u << static_cast<unsigned>(l.second);
 
   nearest_.setCloud(in.depth, in.segment.user_mask, in.segment.user_pixels, in.camera);
   for (const auto& j : joints)

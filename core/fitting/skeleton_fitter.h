@@ -7,6 +7,7 @@
 // fitting.ccd_max_iter rounds re-find the nearest neighbours in between.
 // All temporal state is one copyable value (save/restore for stepping back).
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,6 +32,9 @@ struct FitterState {
   int user_id = 0;        // the segment's user the skeleton belongs to
   PoseVector pose;        // last frame's fitted pose
   TrackLabels labels;
+  // The end effectors labelled at least once since the skeleton started (bit
+  // per FeatureRole): only a hand seen before is extrapolated.
+  unsigned seen_roles = 0;
   std::vector<Eigen::Vector3f> output;  // last frame's reported joints (smoothing)
   // The torso's walking velocity on the floor (x, z; metres per frame,
   // smoothed): a walking person faces where they go.
@@ -118,7 +122,7 @@ class SkeletonFitter {
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
   const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;
   int pathSlot(FeatureRole role) const { return static_cast<int>(role); }
-  void updateWalk(const FeatureSet& features, const std::vector<Eigen::Vector3f>& points);
+  void updateWalk(const FeatureSet& features, const std::optional<Eigen::Vector3f>& body);
   void updateHeading(PoseProblem& problem);
   Eigen::Vector3d facing(const PoseVector& pose) const;
 

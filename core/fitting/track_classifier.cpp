@@ -109,7 +109,8 @@ class Verdicts {
 
 void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                                const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
-                               TrackLabels& labels, std::vector<TrackVerdict>* verdicts) const {
+                               TrackLabels& labels, std::vector<TrackVerdict>* verdicts,
+                               const HeadCues& cues) const {
   // A label stays until its track is lost (the tracker drops it); hand
   // labels may also give way below.
   std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
@@ -149,10 +150,26 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   constexpr FeatureRole kHead = FeatureRole::Head;
   const double xz_limit = params_.by_motion ? c.head_max_xz_distance : kGeometricHeadReach * c.head_max_xz_distance;
   const double min_height = params_.by_motion ? 0.0 : kHeadMinHeight * size;
-  const auto xzOf = [](const Track& t) { return std::hypot(t.relative.x(), t.relative.z()); };
+  const bool body_depth = !params_.by_motion && std::isfinite(cues.body_depth);
+  const auto xzOf = [&](const Track& t) {
+    return std::hypot(t.relative.x(), body_depth ? t.position.z() - cues.body_depth : t.relative.z());
+  };
+  // A head label younger than the lifetime is provisional (it started the
+  // skeleton, HeadCues::waiting): chosen again each frame, the highest young
+  // candidate, since the tracker can move a young id from the head to a
+  // shoulder as the person walks in (1.90 m, synthetic:still).
+  // (The manual's rules, fitting.classify_by_motion, keep the lifetime.)
+  bool provisional = cues.waiting && !params_.by_motion;
+  if (const Track* held = trackOf(labels, tracks, kHead);
+      held && held->age < c.head_min_lifetime && !params_.by_motion) {
+    std::erase_if(labels, [](const auto& l) { return l.second == kHead; });
+    provisional = true;
+  }
+  const int head_age = provisional ? std::min(kYoungHeadAge, c.head_min_lifetime) : c.head_min_lifetime;
+  const bool highest = params_.by_motion || provisional;
   const auto headCandidate = [&](const Track& t, Verdicts& v) {
     return free(t, kHead, v) &&
-           !v.fails(t, kHead, t.age < c.head_min_lifetime, VerdictReason::TooYoung, t.age, c.head_min_lifetime) &&
+           !v.fails(t, kHead, t.age < head_age, VerdictReason::TooYoung, t.age, head_age) &&
            !v.fails(t, kHead, t.mean_speed > c.head_max_mean_speed, VerdictReason::TooFast, t.mean_speed,
                     c.head_max_mean_speed) &&
            !v.fails(t, kHead, -t.relative.y() <= min_height, VerdictReason::NotAboveTorso, -t.relative.y(), min_height) &&
@@ -177,11 +194,11 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     for (const auto& t : tracks) {
       if (!headCandidate(t, why)) continue;
       const double xz = xzOf(t);
-      if (params_.by_motion)
+      if (highest)
         why.qualified(t, kHead, VerdictRanking::HighestAboveTorso, -t.relative.y(), xz_limit);
       else
         why.qualified(t, kHead, VerdictRanking::NearestInXZ, xz, xz_limit);
-      if (!best || (params_.by_motion ? t.relative.y() < best->relative.y() : xz < best_xz)) {
+      if (!best || (highest ? t.relative.y() < best->relative.y() : xz < best_xz)) {
         best = &t;
         best_xz = xz;
       }
@@ -283,7 +300,9 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
 
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     if (!wants(role)) continue;
-    if (head_role && !head) {  // hands wait for the head
+    // Hands wait for the head, one that has lived the head's lifetime (a
+    // younger one may already carry the skeleton: HeadCues::waiting).
+    if (head_role && (!head || head->age < c.head_min_lifetime)) {
       why.setAll(role, VerdictReason::WaitsForHead);
       continue;
     }

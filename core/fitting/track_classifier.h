@@ -14,6 +14,7 @@
 // mean speed). By default (fitting.classify_by_motion off) geometry stands in
 // for it: a track far enough from the centre along the body, so a person
 // standing still is classified within the lifetimes.
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -28,6 +29,18 @@ namespace opensf {
 using TrackLabels = std::vector<std::pair<int, FeatureRole>>;  // track id -> role
 bool hasRole(const TrackLabels& labels, FeatureRole role);
 
+// What the fitter knows beyond the tracks, for the head rule.
+struct HeadCues {
+  // The mean depth of the user's points (metres; NaN: not known). The torso
+  // point is the surface under the mask's centroid: side-on that is the near
+  // arm, 0.2-0.25 m in front of the head, so the XZ check takes the depth
+  // from the body's mean.
+  float body_depth = std::numeric_limits<float>::quiet_NaN();
+  // No skeleton yet: a head track TrackClassifier::kYoungHeadAge frames old
+  // may start one; hands still wait for a head head.min_lifetime old.
+  bool waiting = false;
+};
+
 class TrackClassifier {
  public:
   struct Params {
@@ -35,6 +48,11 @@ class TrackClassifier {
     bool by_motion = false;
     double min_limb_geodesic = 0.35;  // geometric rule: metres from the centre along the body
   };
+
+  // While no skeleton is fitted, a head track this many frames old may
+  // start one (HeadCues::waiting): walking in, the head shows about ten
+  // frames before it has lived head.min_lifetime frames.
+  static constexpr int kYoungHeadAge = 3;
 
   void setParams(const Params& params) { params_ = params; }
   // Updates `labels` for this frame: drops the labels of tracks gone, gives
@@ -45,7 +63,8 @@ class TrackClassifier {
   // per role, the check that decided, written as the rules run.
   void classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                 const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
-                TrackLabels& labels, std::vector<TrackVerdict>* verdicts = nullptr) const;
+                TrackLabels& labels, std::vector<TrackVerdict>* verdicts = nullptr,
+                const HeadCues& cues = {}) const;
 
  private:
   Params params_;
