@@ -356,5 +356,32 @@ TEST(HeadLabel, ABumpJustAboveTheTorsoIsNotTheHead) {
   EXPECT_NEAR(bump.limit, 0.3, 1e-6);
 }
 
+// A protrusion's tip (features.protrusions) is a hand on the chest, but
+// also a shoulder seen side-on, above the torso and nearer it in XZ than the
+// head: it is never the head, and a hand only where no extremum qualifies.
+TEST(ProtrusionTips, NeverTheHeadAndAHandOnlyWhereNoExtremumQualifies) {
+  FeatureSet features = torsoOnly();
+  features.points.resize(3);
+  features.points[0].source = FeatureSource::Protrusion;
+  features.points[1].source = FeatureSource::Protrusion;
+  Track bump = track(1, {0.05f, -0.35f, -0.1f}, 20, 0.4f);  // nearer the torso in XZ than the head
+  bump.feature = 0;
+  Track chest_hand = track(2, {-0.1f, -0.1f, -0.2f}, 20, 0.5f);  // the right hand on the chest
+  chest_hand.feature = 1;
+  Track head = track(3, {0.1f, -0.7f, 0.1f}, 20, 0.9f);
+  head.feature = 2;
+  const Classified run = classify(classifier(), "upper", {bump, chest_hand, head}, features);
+  EXPECT_EQ(roleOf(run.labels, 3), Role::Head);
+  EXPECT_EQ(run.check(1, Role::Head).reason, R::Protrusion);
+  EXPECT_EQ(roleOf(run.labels, 2), Role::RightHand);  // no extremum on its side
+
+  // An extremum that qualifies for the right hand wins over the tip, though
+  // the tip lies farther along the body.
+  Track free_hand = track(4, {-0.5f, 0.0f, 0}, 20, 0.45f);
+  const Classified with = classify(classifier(), "upper", {bump, chest_hand, head, free_hand}, features);
+  EXPECT_EQ(roleOf(with.labels, 4), Role::RightHand);
+  EXPECT_EQ(with.check(2, Role::RightHand).reason, R::Protrusion);
+}
+
 }  // namespace
 }  // namespace opensf

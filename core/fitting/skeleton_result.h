@@ -55,6 +55,7 @@ enum class VerdictReason : std::uint8_t {
   NoTorso,           // no torso this frame: nothing is classified
   LabelledOther,     // this track already holds another role
   Extrapolated,      // not measured this frame
+  Protrusion,        // on a protrusion's tip (a part in front of the body): a hand only, where no extremum qualifies
   WaitsForHead,      // hands wait for the head
   TooYoung,          // value: age, limit: the role's min lifetime (frames)
   TooFast,           // head: value: mean speed, limit: the max (m/frame)

@@ -140,6 +140,20 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
            !v.fails(t, r, t.state != TrackState::Measured, VerdictReason::Extrapolated);
   };
   const double limb_geodesic = params_.min_limb_geodesic * size;
+  // A protrusion's tip (features.protrusions: a part clearly in front of the
+  // body) is a hand on the chest, but also a shoulder or an upper arm seen
+  // side-on, 0.3 m above the torso and nearer it in XZ than the head (it took
+  // the head's label: docs/tracking.md, session 7). So it is never the head,
+  // a foot or the manipulator's end, and a hand only where no extremum
+  // qualifies; a label already held stays on its track when the track goes
+  // on through a protrusion (a hand moving onto the chest).
+  const auto onProtrusion = [&](const Track& t) {
+    return t.feature >= 0 && static_cast<std::size_t>(t.feature) < features.points.size() &&
+           features.points[static_cast<std::size_t>(t.feature)].source == FeatureSource::Protrusion;
+  };
+  const auto notProtrusion = [&](const Track& t, FeatureRole r, Verdicts& v) {
+    return !v.fails(t, r, onProtrusion(t), VerdictReason::Protrusion);
+  };
 
   // The manual takes the highest track within head_max_xz_distance of the
   // torso. The torso (the mask's centroid) moves toward a raised or reaching
@@ -151,7 +165,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const double min_height = params_.by_motion ? 0.0 : kHeadMinHeight * size;
   const auto xzOf = [](const Track& t) { return std::hypot(t.relative.x(), t.relative.z()); };
   const auto headCandidate = [&](const Track& t, Verdicts& v) {
-    return free(t, kHead, v) &&
+    return free(t, kHead, v) && notProtrusion(t, kHead, v) &&
            !v.fails(t, kHead, t.age < c.head_min_lifetime, VerdictReason::TooYoung, t.age, c.head_min_lifetime) &&
            !v.fails(t, kHead, t.mean_speed > c.head_max_mean_speed, VerdictReason::TooFast, t.mean_speed,
                     c.head_max_mean_speed) &&
@@ -209,8 +223,9 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const auto wrongSide = [&](FeatureRole role, const Track& t, Verdicts& v) {
     return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, isLeft(role) ? -sideOf(role, t) : sideOf(role, t));
   };
-  const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v) {
-    return free(t, role, v) &&
+  // `protrusions`: a protrusion's tip may qualify (only where no extremum does).
+  const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v, bool protrusions = false) {
+    return free(t, role, v) && (protrusions || notProtrusion(t, role, v)) &&
            !v.fails(t, role, t.age < c.hand_min_lifetime, VerdictReason::TooYoung, t.age, c.hand_min_lifetime) &&
            !v.fails(t, role, t.relative.y() > c.hand_torso_height_tolerance, VerdictReason::TooLow, t.relative.y(),
                     c.hand_torso_height_tolerance) &&
@@ -255,7 +270,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   }
 
   const auto footCandidate = [&](FeatureRole role, const Track& t, Verdicts& v) {
-    return free(t, role, v) &&
+    return free(t, role, v) && notProtrusion(t, role, v) &&
            !v.fails(t, role, t.age < c.foot_min_lifetime, VerdictReason::TooYoung, t.age, c.foot_min_lifetime) &&
            !v.fails(t, role, t.relative.y() < c.foot_torso_height_tolerance, VerdictReason::NotBelowTorso,
                     t.relative.y(), c.foot_torso_height_tolerance) &&
@@ -288,10 +303,15 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
       continue;
     }
     const Track* best = nullptr;
-    for (const auto& t : tracks) {
-      if (!handCandidate(role, t, why)) continue;
-      why.qualified(t, role, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);
-      if (!best || t.geodesic > best->geodesic) best = &t;
+    // Extrema first (a protrusion's tip records its verdict); protrusions'
+    // tips only where no extremum qualifies.
+    for (const bool protrusions : {false, true}) {
+      for (const auto& t : tracks) {
+        if ((protrusions && !onProtrusion(t)) || !handCandidate(role, t, why, protrusions)) continue;
+        why.qualified(t, role, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);
+        if (!best || t.geodesic > best->geodesic) best = &t;
+      }
+      if (best) break;
     }
     why.ranked(role, best);
     if (best) labels.emplace_back(best->id, role);
@@ -313,7 +333,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     constexpr FeatureRole kEnd = FeatureRole::Effector;
     const Track* best = nullptr;
     for (const auto& t : tracks) {
-      if (!free(t, kEnd, why)) continue;
+      if (!free(t, kEnd, why) || !notProtrusion(t, kEnd, why)) continue;
       if (why.fails(t, kEnd, t.age < c.manipulator_min_lifetime, VerdictReason::TooYoung, t.age,
                     c.manipulator_min_lifetime))
         continue;

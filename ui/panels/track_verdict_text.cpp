@@ -25,6 +25,7 @@ std::string reasonText(const RoleCheck& c) {
     case R::NoTorso: return "no torso this frame";
     case R::LabelledOther: return "holds another role";
     case R::Extrapolated: return "extrapolated (no feature this frame)";
+    case R::Protrusion: return "a protrusion's tip: a hand only, and only where no extremum qualifies";
     case R::WaitsForHead: return "hands wait for the head";
     case R::TooYoung: return format("too young: %.0f of %.0f frames", v, l);
     case R::TooFast: return format("too fast: mean speed %.3f m/frame, at most %.3f", v, l);
