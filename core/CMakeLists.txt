@@ -41,6 +41,7 @@ add_library(opensf_core STATIC
   features/feature_tracker.cpp
   fitting/skeleton_model.cpp
   fitting/track_classifier.cpp
+  fitting/hand_crossing.cpp
   fitting/nearest_body_points.cpp
   fitting/pose_problem.cpp
   fitting/skeleton_fitter.cpp

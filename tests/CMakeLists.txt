@@ -24,6 +24,7 @@ add_executable(opensf_tests
   test_fitting.cpp
   test_nearest_body_points.cpp
   test_track_classifier.cpp
+  test_hand_crossing.cpp
   test_eval.cpp
   test_faults.cpp
   test_threads.cpp

@@ -615,6 +615,26 @@ TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
   }
 }
 
+// synthetic:cross_arms holds the forearms crossed on the chest (frames
+// 130-190). The hands meet on the way there and the tracker's ids come back
+// each on its own side, so the labels went with the wrong hands: each hand on
+// the other, 26 cm off, or lost. Followed through the crossing, the labels
+// change tracks, and once the tracks are lost the hands' extrapolator keeps
+// them on the crossed forearms.
+TEST(SkeletonFitting, CrossedHandsKeepTheirLabelsThroughTheCrossing) {
+  JointScorer scorer;
+  test::runPipeline("synthetic:cross_arms", {}, [&](const FrameResult& r) {
+    if (r.index >= 130) scorer.add(r.index, r.skeleton, *r.truth);
+    return r.index < 190;
+  });
+  for (const auto& j : scorer.summary().joints) {
+    if (j.name != "left_hand" && j.name != "right_hand") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 50);
+    EXPECT_GT(j.within10(), 0.9);
+  }
+}
+
 // Above the manual's 0.3 m search radius the fit fell off a cliff (55 cm
 // mean on synthetic:still at 0.35 m): a long-lived bump just above the torso
 // took the head, and a hand's id moved to a foot. Both rules are in the

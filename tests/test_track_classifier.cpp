@@ -383,5 +383,19 @@ TEST(ProtrusionTips, NeverTheHeadAndAHandOnlyWhereNoExtremumQualifies) {
   EXPECT_EQ(with.check(2, Role::RightHand).reason, R::Protrusion);
 }
 
+// Crossed hands (hand_crossing.h) belong across the body: the side checks
+// turn round for hands, not for feet.
+TEST(ProtrusionTips, CrossedHandsAreLabelledAcrossTheBody) {
+  const TrackClassifier c = classifier();
+  const std::vector<FeatureRole> roles = skeletonModel("upper").roles();
+  const std::vector<Track> tracks = {track(1, {0, -0.6f, 0.02f}), track(2, {-0.4f, -0.1f, 0}, 20, 0.6f)};
+  TrackLabels labels;
+  c.classify(roles, torsoOnly(), tracks, 1.0, kFacingCamera, labels, nullptr, true);
+  EXPECT_EQ(roleOf(labels, 2), Role::LeftHand);  // on the person's right
+  labels.clear();
+  c.classify(roles, torsoOnly(), tracks, 1.0, kFacingCamera, labels);
+  EXPECT_EQ(roleOf(labels, 2), Role::RightHand);
+}
+
 }  // namespace
 }  // namespace opensf

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "core/util/error.h"
 
 namespace opensf {
@@ -341,7 +343,8 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   updateHeading(problem);
   const double size = state_.pose[kin.sizeIndex()];
   classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels,
-                        &out.verdicts);
+                        &out.verdicts, state_.crossing.crossed);
+  followCrossedHands(in, out);
 
   nearest_.setCloud(in.depth, in.segment.user_mask, in.segment.user_pixels, in.camera);
   for (const auto& j : joints)
@@ -357,6 +360,19 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   state_.pose = pose;
   kin.forward(pose, posed_);
   report(in, posed_, out);
+}
+
+// Hands that pass each other in front of the body come back from the
+// tracker on their own sides (hand_crossing.h): the labels follow the hands.
+void SkeletonFitter::followCrossedHands(const FitInput& in, SkeletonResult& out) {
+  const Track* head = labelledTrack(in.tracks, FeatureRole::Head);
+  if (!head) return;
+  const Eigen::Vector3d torso = toDouble(in.features.torso);
+  const Eigen::Vector3d right = facing(state_.pose).cross(toDouble(head->position) - torso);
+  const bool facing_camera = yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw;
+  if (followHandCrossing(state_.crossing, state_.labels, in.tracks, torso, right, state_.pose[kinematics_->sizeIndex()],
+                         facing_camera))
+    for (TrackVerdict& v : out.verdicts) v.role = otherHand(v.role);
 }
 
 void SkeletonFitter::minimise(const FitInput& in, PoseVector& pose, int rounds, SkeletonResult& out) {

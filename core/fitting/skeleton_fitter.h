@@ -17,6 +17,7 @@
 #include "core/features/feature_tracker.h"
 #include "core/features/geodesic_map.h"
 #include "core/fitting/fitting_params.h"
+#include "core/fitting/hand_crossing.h"
 #include "core/fitting/nearest_body_points.h"
 #include "core/fitting/pose_problem.h"
 #include "core/fitting/skeleton_model.h"
@@ -47,6 +48,7 @@ struct FitterState {
   Eigen::Vector2f body_walk{0, 0};
   float body_rise = 0;
   int away_frames = 0;
+  HandCrossingState crossing;  // hands crossed in front of the body
 };
 
 struct FitInput {
@@ -92,6 +94,9 @@ class SkeletonFitter {
   static constexpr double kToesTowardCamera = 0.055;
   static constexpr double kClearlyLowerEnergy = 0.8;
   static constexpr int kSwappedHandsRounds = 3;
+  // Hands are followed through a crossing (hand_crossing.h) while the fit
+  // faces the camera within this many degrees.
+  static constexpr double kCrossingYaw = 45;
 
   SkeletonFitter() { setParams({}); }
   explicit SkeletonFitter(const Params& params) { setParams(params); }
@@ -114,6 +119,7 @@ class SkeletonFitter {
   void buildPath(const FitInput& in, FeatureRole role);
   // The hand labels exchanged, their paths with them (the turn-round hypothesis).
   void swapHandLabels(const FitInput& in);
+  void followCrossedHands(const FitInput& in, SkeletonResult& out);
   void tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
   const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;

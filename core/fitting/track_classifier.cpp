@@ -109,7 +109,7 @@ class Verdicts {
 
 void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                                const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
-                               TrackLabels& labels, std::vector<TrackVerdict>* verdicts) const {
+                               TrackLabels& labels, std::vector<TrackVerdict>* verdicts, bool hands_crossed) const {
   // A label stays until its track is lost (the tracker drops it); hand
   // labels may also give way below.
   std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
@@ -213,15 +213,20 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const Eigen::Vector3d up = head ? (head->position.cast<double>() - torso) : Eigen::Vector3d(0, -1, 0);
   const Eigen::Vector3d right = facing.cross(up);
   const double unit = right.norm();
-  // How far a track lies on `role`'s side of the body (metres; negative: across).
+  // How far a track lies on `role`'s side of the body (metres; negative:
+  // across). Crossed hands belong across.
+  const auto towardRight = [&](const Track& t) {
+    return unit > 0 ? (t.position.cast<double>() - torso).dot(right) / unit : 0.0;
+  };
   const auto sideOf = [&](FeatureRole role, const Track& t) {
-    const double s = unit > 0 ? (t.position.cast<double>() - torso).dot(right) / unit : 0.0;
-    return isLeft(role) ? -s : s;
+    const double s = towardRight(t);
+    const bool crossed = hands_crossed && (role == FeatureRole::LeftHand || role == FeatureRole::RightHand);
+    return isLeft(role) != crossed ? -s : s;
   };
   const auto sideMatches = [&](FeatureRole role, const Track& t) { return sideOf(role, t) > 0; };
   // The side check with its verdict: metres toward the person's right.
   const auto wrongSide = [&](FeatureRole role, const Track& t, Verdicts& v) {
-    return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, isLeft(role) ? -sideOf(role, t) : sideOf(role, t));
+    return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, towardRight(t));
   };
   // `protrusions`: a protrusion's tip may qualify (only where no extremum does).
   const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v, bool protrusions = false) {

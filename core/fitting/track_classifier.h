@@ -43,9 +43,11 @@ class TrackClassifier {
   // the direction the torso faces, (0, 0, -1) toward the camera.
   // `verdicts` (optional) gets one entry per track, in the tracks' order:
   // per role, the check that decided, written as the rules run.
+  // `hands_crossed` (hand_crossing.h): each hand belongs on the other side.
   void classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                 const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
-                TrackLabels& labels, std::vector<TrackVerdict>* verdicts = nullptr) const;
+                TrackLabels& labels, std::vector<TrackVerdict>* verdicts = nullptr,
+                bool hands_crossed = false) const;
 
  private:
   Params params_;
