@@ -6,6 +6,8 @@
 #include <limits>
 #include <optional>
 
+#include <Eigen/Geometry>
+
 #include "core/util/error.h"
 
 namespace opensf {
@@ -238,7 +240,7 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
         if (track && track->state == TrackState::Measured) {
           t = {true, true, behindSurface(track->position, def.radius * size), kFeatureWeight};
           // A head younger than its lifetime (it started the skeleton:
-          // HeadCues::waiting) is not yet the manual's head: inferred.
+          // ClassifierCues::waiting) is not yet the manual's head: inferred.
           const bool young_head =
               def.role == FeatureRole::Head && track->age < params_.classifiers.head_min_lifetime;
           evidence_[j] = young_head ? Evidence::Extrapolated : Evidence::Measured;
@@ -328,7 +330,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     for (const auto& p : in.segment.points) sum += p.cast<double>();
     body = (sum / static_cast<double>(in.segment.points.size())).cast<float>();
   }
-  HeadCues cues;
+  ClassifierCues cues;
   if (body) cues.body_depth = body->z();
 
   const SkeletonKinematics& kin = *kinematics_;
@@ -357,8 +359,10 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   PoseProblem& problem = *problem_;
   updateHeading(problem);
   const double size = state_.pose[kin.sizeIndex()];
+  cues.hands_crossed = state_.crossing.crossed;
   classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels,
                         &out.verdicts, cues);
+  followCrossedHands(in, out);
   for (const auto& l : state_.labels) state_.seen_roles |= 1u << static_cast<unsigned>(l.second);
 
   nearest_.setCloud(in.depth, in.segment.user_mask, in.segment.user_pixels, in.camera);
@@ -375,6 +379,19 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   state_.pose = pose;
   kin.forward(pose, posed_);
   report(in, posed_, out);
+}
+
+// Hands that pass each other in front of the body come back from the
+// tracker on their own sides (hand_crossing.h): the labels follow the hands.
+void SkeletonFitter::followCrossedHands(const FitInput& in, SkeletonResult& out) {
+  const Track* head = labelledTrack(in.tracks, FeatureRole::Head);
+  if (!head) return;
+  const Eigen::Vector3d torso = toDouble(in.features.torso);
+  const Eigen::Vector3d right = facing(state_.pose).cross(toDouble(head->position) - torso);
+  const bool facing_camera = yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw;
+  if (followHandCrossing(state_.crossing, state_.labels, in.tracks, torso, right, state_.pose[kinematics_->sizeIndex()],
+                         facing_camera))
+    for (TrackVerdict& v : out.verdicts) v.role = otherHand(v.role);
 }
 
 void SkeletonFitter::minimise(const FitInput& in, PoseVector& pose, int rounds, SkeletonResult& out) {

@@ -110,7 +110,7 @@ class Verdicts {
 void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                                const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
                                TrackLabels& labels, std::vector<TrackVerdict>* verdicts,
-                               const HeadCues& cues) const {
+                               const ClassifierCues& cues) const {
   // A label stays until its track is lost (the tracker drops it); hand
   // labels may also give way below.
   std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
@@ -141,6 +141,20 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
            !v.fails(t, r, t.state != TrackState::Measured, VerdictReason::Extrapolated);
   };
   const double limb_geodesic = params_.min_limb_geodesic * size;
+  // A protrusion's tip (features.protrusions: a part clearly in front of the
+  // body) is a hand on the chest, but also a shoulder or an upper arm seen
+  // side-on, 0.3 m above the torso and nearer it in XZ than the head (it took
+  // the head's label: docs/tracking.md, session 7). So it is never the head,
+  // a foot or the manipulator's end, and a hand only where no extremum
+  // qualifies; a label already held stays on its track when the track goes
+  // on through a protrusion (a hand moving onto the chest).
+  const auto onProtrusion = [&](const Track& t) {
+    return t.feature >= 0 && static_cast<std::size_t>(t.feature) < features.points.size() &&
+           features.points[static_cast<std::size_t>(t.feature)].source == FeatureSource::Protrusion;
+  };
+  const auto notProtrusion = [&](const Track& t, FeatureRole r, Verdicts& v) {
+    return !v.fails(t, r, onProtrusion(t), VerdictReason::Protrusion);
+  };
 
   // The manual takes the highest track within head_max_xz_distance of the
   // torso. The torso (the mask's centroid) moves toward a raised or reaching
@@ -155,7 +169,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     return std::hypot(t.relative.x(), body_depth ? t.position.z() - cues.body_depth : t.relative.z());
   };
   // A head label younger than the lifetime is provisional (it started the
-  // skeleton, HeadCues::waiting): chosen again each frame, the highest young
+  // skeleton, ClassifierCues::waiting): chosen again each frame, the highest young
   // candidate, since the tracker can move a young id from the head to a
   // shoulder as the person walks in (1.90 m, synthetic:still).
   // (The manual's rules, fitting.classify_by_motion, keep the lifetime.)
@@ -168,7 +182,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const int head_age = provisional ? std::min(kYoungHeadAge, c.head_min_lifetime) : c.head_min_lifetime;
   const bool highest = params_.by_motion || provisional;
   const auto headCandidate = [&](const Track& t, Verdicts& v) {
-    return free(t, kHead, v) &&
+    return free(t, kHead, v) && notProtrusion(t, kHead, v) &&
            !v.fails(t, kHead, t.age < head_age, VerdictReason::TooYoung, t.age, head_age) &&
            !v.fails(t, kHead, t.mean_speed > c.head_max_mean_speed, VerdictReason::TooFast, t.mean_speed,
                     c.head_max_mean_speed) &&
@@ -216,18 +230,24 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const Eigen::Vector3d up = head ? (head->position.cast<double>() - torso) : Eigen::Vector3d(0, -1, 0);
   const Eigen::Vector3d right = facing.cross(up);
   const double unit = right.norm();
-  // How far a track lies on `role`'s side of the body (metres; negative: across).
+  // How far a track lies on `role`'s side of the body (metres; negative:
+  // across). Crossed hands belong across.
+  const auto towardRight = [&](const Track& t) {
+    return unit > 0 ? (t.position.cast<double>() - torso).dot(right) / unit : 0.0;
+  };
   const auto sideOf = [&](FeatureRole role, const Track& t) {
-    const double s = unit > 0 ? (t.position.cast<double>() - torso).dot(right) / unit : 0.0;
-    return isLeft(role) ? -s : s;
+    const double s = towardRight(t);
+    const bool crossed = cues.hands_crossed && (role == FeatureRole::LeftHand || role == FeatureRole::RightHand);
+    return isLeft(role) != crossed ? -s : s;
   };
   const auto sideMatches = [&](FeatureRole role, const Track& t) { return sideOf(role, t) > 0; };
   // The side check with its verdict: metres toward the person's right.
   const auto wrongSide = [&](FeatureRole role, const Track& t, Verdicts& v) {
-    return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, isLeft(role) ? -sideOf(role, t) : sideOf(role, t));
+    return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, towardRight(t));
   };
-  const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v) {
-    return free(t, role, v) &&
+  // `protrusions`: a protrusion's tip may qualify (only where no extremum does).
+  const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v, bool protrusions = false) {
+    return free(t, role, v) && (protrusions || notProtrusion(t, role, v)) &&
            !v.fails(t, role, t.age < c.hand_min_lifetime, VerdictReason::TooYoung, t.age, c.hand_min_lifetime) &&
            !v.fails(t, role, t.relative.y() > c.hand_torso_height_tolerance, VerdictReason::TooLow, t.relative.y(),
                     c.hand_torso_height_tolerance) &&
@@ -272,7 +292,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   }
 
   const auto footCandidate = [&](FeatureRole role, const Track& t, Verdicts& v) {
-    return free(t, role, v) &&
+    return free(t, role, v) && notProtrusion(t, role, v) &&
            !v.fails(t, role, t.age < c.foot_min_lifetime, VerdictReason::TooYoung, t.age, c.foot_min_lifetime) &&
            !v.fails(t, role, t.relative.y() < c.foot_torso_height_tolerance, VerdictReason::NotBelowTorso,
                     t.relative.y(), c.foot_torso_height_tolerance) &&
@@ -301,16 +321,21 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     if (!wants(role)) continue;
     // Hands wait for the head, one that has lived the head's lifetime (a
-    // younger one may already carry the skeleton: HeadCues::waiting).
+    // younger one may already carry the skeleton: ClassifierCues::waiting).
     if (head_role && (!head || head->age < c.head_min_lifetime)) {
       why.setAll(role, VerdictReason::WaitsForHead);
       continue;
     }
     const Track* best = nullptr;
-    for (const auto& t : tracks) {
-      if (!handCandidate(role, t, why)) continue;
-      why.qualified(t, role, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);
-      if (!best || t.geodesic > best->geodesic) best = &t;
+    // Extrema first (a protrusion's tip records its verdict); protrusions'
+    // tips only where no extremum qualifies.
+    for (const bool protrusions : {false, true}) {
+      for (const auto& t : tracks) {
+        if ((protrusions && !onProtrusion(t)) || !handCandidate(role, t, why, protrusions)) continue;
+        why.qualified(t, role, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);
+        if (!best || t.geodesic > best->geodesic) best = &t;
+      }
+      if (best) break;
     }
     why.ranked(role, best);
     if (best) labels.emplace_back(best->id, role);
@@ -332,7 +357,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     constexpr FeatureRole kEnd = FeatureRole::Effector;
     const Track* best = nullptr;
     for (const auto& t : tracks) {
-      if (!free(t, kEnd, why)) continue;
+      if (!free(t, kEnd, why) || !notProtrusion(t, kEnd, why)) continue;
       if (why.fails(t, kEnd, t.age < c.manipulator_min_lifetime, VerdictReason::TooYoung, t.age,
                     c.manipulator_min_lifetime))
         continue;

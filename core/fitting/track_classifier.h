@@ -29,8 +29,8 @@ namespace opensf {
 using TrackLabels = std::vector<std::pair<int, FeatureRole>>;  // track id -> role
 bool hasRole(const TrackLabels& labels, FeatureRole role);
 
-// What the fitter knows beyond the tracks, for the head rule.
-struct HeadCues {
+// What the fitter knows beyond the tracks.
+struct ClassifierCues {
   // The mean depth of the user's points (metres; NaN: not known). The torso
   // point is the surface under the mask's centroid: side-on that is the near
   // arm, 0.2-0.25 m in front of the head, so the XZ check takes the depth
@@ -39,6 +39,9 @@ struct HeadCues {
   // No skeleton yet: a head track TrackClassifier::kYoungHeadAge frames old
   // may start one; hands still wait for a head head.min_lifetime old.
   bool waiting = false;
+  // The hands passed each other (hand_crossing.h): each hand belongs on the
+  // other side.
+  bool hands_crossed = false;
 };
 
 class TrackClassifier {
@@ -50,7 +53,7 @@ class TrackClassifier {
   };
 
   // While no skeleton is fitted, a head track this many frames old may
-  // start one (HeadCues::waiting): walking in, the head shows about ten
+  // start one (ClassifierCues::waiting): walking in, the head shows about ten
   // frames before it has lived head.min_lifetime frames.
   static constexpr int kYoungHeadAge = 3;
 
@@ -61,10 +64,11 @@ class TrackClassifier {
   // the direction the torso faces, (0, 0, -1) toward the camera.
   // `verdicts` (optional) gets one entry per track, in the tracks' order:
   // per role, the check that decided, written as the rules run.
+  // `cues`: what the fitter knows beyond the tracks.
   void classify(const std::vector<FeatureRole>& roles, const FeatureSet& features,
                 const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
                 TrackLabels& labels, std::vector<TrackVerdict>* verdicts = nullptr,
-                const HeadCues& cues = {}) const;
+                const ClassifierCues& cues = {}) const;
 
  private:
   Params params_;
