@@ -2,8 +2,14 @@
 // save/restore, and the whole pipeline's determinism.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <random>
+
+#include <opencv2/video/tracking.hpp>
+
 #include "core/features/feature_tracker.h"
 #include "core/features/hungarian.h"
+#include "core/features/kalman_predict.h"
 #include "core/pipeline/pipeline.h"
 #include "tests/test_support.h"
 
@@ -118,6 +124,52 @@ TEST(Tracker, KalmanSmoothsAndMeasuresSpeed) {
   EXPECT_LT(t.mean_speed, 0.01f);
   EXPECT_NEAR(t.summed_speed, t.mean_speed * 20, 1e-4);  // temp_timespan = 20
   EXPECT_NEAR(t.pixel.x, kCamera.project(t.position).x(), 1e-3);
+}
+
+// kalmanPredict6 replaces cv::KalmanFilter::predict in the tracker: it must
+// give OpenCV's floats exactly (the tracks are compared byte for byte), for
+// the tracker's matrices and for any others, over values of every size and
+// sign (zeros of both signs included).
+TEST(Tracker, KalmanPredictGivesOpenCVsFloatsBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> exponent(-9.0f, 2.0f), unit(0.0f, 1.0f);
+  const auto value = [&] {
+    const float r = unit(rng);
+    if (r < 0.1f) return 0.0f;
+    if (r < 0.15f) return -0.0f;
+    return (unit(rng) < 0.5f ? -1.0f : 1.0f) * std::pow(10.0f, exponent(rng));
+  };
+  cv::KalmanFilter kf(6, 3, 0, CV_32F);
+  int mismatches = 0;
+  for (int round = 0; round < 20000; ++round) {
+    if (round % 1000 == 0) {
+      if (round < 10000) {  // the tracker's: constant velocity, Q = q I
+        cv::setIdentity(kf.transitionMatrix);
+        for (int i = 0; i < 3; ++i) kf.transitionMatrix.at<float>(i, i + 3) = 1.0f;
+        cv::setIdentity(kf.processNoiseCov, cv::Scalar::all(std::pow(10.0, -1.0 - round / 1000)));
+      } else {  // any
+        for (int i = 0; i < 36; ++i) {
+          kf.transitionMatrix.ptr<float>(0)[i] = value();
+          kf.processNoiseCov.ptr<float>(0)[i] = value();
+        }
+      }
+    }
+    KalmanMatrix6 a, q, p;
+    KalmanState6 x;
+    std::memcpy(a.data(), kf.transitionMatrix.ptr<float>(0), sizeof a);
+    std::memcpy(q.data(), kf.processNoiseCov.ptr<float>(0), sizeof q);
+    for (float& v : x) v = value();
+    for (float& v : p) v = value();
+    std::memcpy(kf.statePost.ptr<float>(0), x.data(), sizeof x);
+    std::memcpy(kf.errorCovPost.ptr<float>(0), p.data(), sizeof p);
+    kf.predict();
+    kalmanPredict6(a, q, x, p);
+    mismatches += std::memcmp(kf.statePost.ptr<float>(0), x.data(), sizeof x) != 0 ||
+                  std::memcmp(kf.statePre.ptr<float>(0), x.data(), sizeof x) != 0 ||
+                  std::memcmp(kf.errorCovPost.ptr<float>(0), p.data(), sizeof p) != 0 ||
+                  std::memcmp(kf.errorCovPre.ptr<float>(0), p.data(), sizeof p) != 0;
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 TEST(Tracker, NoTorsoNoFeaturesNoCrash) {

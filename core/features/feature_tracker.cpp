@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/features/kalman_predict.h"
+
 namespace opensf {
 namespace {
 constexpr double kForbidden = 1e9;  // cost of a pair outside the search radius
@@ -20,6 +22,8 @@ void FeatureTracker::setParams(const Params& params) {
   cv::setIdentity(kf_.processNoiseCov, cv::Scalar::all(params.kf_process_noise));
   cv::setIdentity(kf_.measurementNoiseCov, cv::Scalar::all(params.kf_measurement_noise));
   measurement_.create(3, 1, CV_32F);
+  std::memcpy(transition_.data(), kf_.transitionMatrix.ptr<float>(0), sizeof transition_);
+  std::memcpy(process_noise_.data(), kf_.processNoiseCov.ptr<float>(0), sizeof process_noise_);
 }
 
 void FeatureTracker::load(const Track& t) {
@@ -64,12 +68,9 @@ void FeatureTracker::process(const FeatureSet& features, const CameraIntrinsics&
   }
   auto& tracks = state_.tracks;
   // Predict every track one frame ahead (OpenCV copies the prediction into
-  // statePost, which is what a track without a measurement keeps).
-  for (Track& t : tracks) {
-    load(t);
-    kf_.predict();
-    store(t);
-  }
+  // statePost, which is what a track without a measurement keeps); the same
+  // floats as kf_.predict() after load(t), without its gemm calls.
+  for (Track& t : tracks) kalmanPredict6(transition_, process_noise_, t.kf_state, t.kf_cov);
 
   // Rows: tracks; columns: features, then one "unmatched" column per track at
   // the cost of the search radius. Minimising the total then maximises the

@@ -79,7 +79,8 @@ class FeatureTracker {
 
   Params params_;
   TrackerState state_;
-  cv::KalmanFilter kf_;
+  cv::KalmanFilter kf_;  // corrects; the prediction is kalmanPredict6 on these copies of its matrices
+  std::array<float, 36> transition_{}, process_noise_{};
   cv::Mat measurement_;
   HungarianSolver hungarian_;
   std::vector<double> cost_;
