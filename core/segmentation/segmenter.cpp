@@ -263,115 +263,152 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
   return boxOf(x0, x1, y0, y1);
 }
 
-void Segmenter::erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst) {
-  // cv::erode with a k x k rectangle (anchor at the centre, the image border
-  // never erodes), as two separable minimum passes, inside `roi` only; cv::erode
-  // builds a filter engine, with its allocations, on every call. Each pass
-  // keeps its window's minimum in registers and stores a pixel once.
-  const int w = src.cols, h = src.rows, a = k / 2;
-  row_.assign(static_cast<std::size_t>(w + 2 * k), 255);  // 255 beyond the border: it never wins a minimum
-  row_min_.create(h, w);
-  const int x0 = roi.x, x1 = roi.x + roi.width;
-  const int simd_end = x1 - x0 >= 16 ? x1 : x0;  // 16 at a time when there are 16 (outputs never alias inputs)
-  // The columns the horizontal windows of [x0, x1) read, inside the frame.
-  const int c0 = std::max(0, x0 - a), c1 = std::min(w, x1 - a + k - 1);
-  const int y0 = std::max(0, roi.y - a), y1 = std::min(h, roi.y + roi.height - a + k);
-  for (int y = y0; y < y1; ++y) {
-    const auto* in = src.ptr<std::uint8_t>(y);
-    std::copy(in + c0, in + c1, row_.data() + k + c0);
-    const std::uint8_t* r = row_.data() + k - a;  // r[u + dx]: column u - a + dx
-    auto* out = row_min_.ptr<std::uint8_t>(y);
-    int u = x0;
+namespace {
+
+// out[u] = the minimum of r[u], ..., r[u + k - 1] for u in [x0, x1); 16 at a
+// time when there are 16 (out never aliases r).
+inline void windowMinima(const std::uint8_t* r, int k, int x0, int x1, std::uint8_t* out) {
+  int u = x0;
 #if CV_SIMD128
-    for (; u < simd_end; u += 16) {
+  if (x1 - x0 >= 16) {
+    for (; u < x1; u += 16) {
       u = std::min(u, x1 - 16);  // the last block overlaps the one before it: the same values again
       cv::v_uint8x16 m = cv::v_load(r + u);
       for (int dx = 1; dx < k; ++dx) m = cv::v_min(m, cv::v_load(r + u + dx));
       cv::v_store(out + u, m);
     }
-#endif
-    for (; u < x1; ++u) {
-      std::uint8_t m = r[u];
-      for (int dx = 1; dx < k; ++dx) m = std::min(m, r[u + dx]);
-      out[u] = m;
-    }
   }
-  std::array<const std::uint8_t*, 16> rows{};  // the window's rows inside the frame (k <= 15)
-  for (int v = roi.y; v < roi.y + roi.height; ++v) {
-    int n = 0;
-    for (int dy = 0; dy < k; ++dy) {
-      const int y = v - a + dy;
-      if (y >= 0 && y < h) rows[static_cast<std::size_t>(n++)] = row_min_.ptr<std::uint8_t>(y);
-    }
-    auto* out = dst.ptr<std::uint8_t>(v);
-    int u = x0;
+#endif
+  for (; u < x1; ++u) {
+    std::uint8_t m = r[u];
+    for (int dx = 1; dx < k; ++dx) m = std::min(m, r[u + dx]);
+    out[u] = m;
+  }
+}
+
+// out[u] = the minimum of rows[0][u], ..., rows[n - 1][u] for u in [x0, x1).
+inline void rowMinima(const std::array<const std::uint8_t*, 16>& rows, int n, int x0, int x1, std::uint8_t* out) {
+  int u = x0;
 #if CV_SIMD128
-    for (; u < simd_end; u += 16) {
+  if (x1 - x0 >= 16) {
+    for (; u < x1; u += 16) {
       u = std::min(u, x1 - 16);
       cv::v_uint8x16 m = cv::v_setall_u8(255);
       for (int j = 0; j < n; ++j) m = cv::v_min(m, cv::v_load(rows[static_cast<std::size_t>(j)] + u));
       cv::v_store(out + u, m);
     }
+  }
 #endif
-    for (; u < x1; ++u) {
-      std::uint8_t m = 255;
-      for (int j = 0; j < n; ++j) m = std::min(m, rows[static_cast<std::size_t>(j)][u]);
-      out[u] = m;
-    }
+  for (; u < x1; ++u) {
+    std::uint8_t m = 255;
+    for (int j = 0; j < n; ++j) m = std::min(m, rows[static_cast<std::size_t>(j)][u]);
+    out[u] = m;
   }
 }
 
-void Segmenter::binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst) {
-  // cv::medianBlur (k x k, replicated border) of a 0/255 image, which is all
-  // the foreground ever holds: the median is 255 exactly when most of the
-  // window is, so it is a count, separable and vectorisable, instead of a
-  // sort per pixel (and without medianBlur's bordered copy for k > 5).
-  const int w = src.cols, h = src.rows, a = k / 2;
+// One row of cv::medianBlur (k x k) of a 0/255 image of width w, from its k
+// window rows (clamped at the image's top and bottom): the median is 255
+// exactly when most of the window is, so it is a count, separable and
+// vectorisable, instead of a sort per pixel. `col` has room for w + 2 (k / 2)
+// counts and points at the first column's.
+inline void binaryMedianRow(const std::array<const std::uint8_t*, 16>& rows, int k, int w, std::uint8_t* col,
+                            std::uint8_t* out) {
+  const int a = k / 2;
   const int majority = k * k / 2;  // 255 when more than this many are 255
   const int simd_end = w >= 16 ? w : 0;  // 16 at a time when there are 16 (outputs never alias inputs)
-  column_counts_.resize(static_cast<std::size_t>(w + 2 * a));
-  std::uint8_t* col = column_counts_.data() + a;
-  std::array<const std::uint8_t*, 16> rows{};  // the window's rows, clamped (k <= 15)
-  for (int v = 0; v < h; ++v) {
-    for (int dy = -a; dy <= a; ++dy) rows[static_cast<std::size_t>(dy + a)] = src.ptr<std::uint8_t>(std::clamp(v + dy, 0, h - 1));
-    int u = 0;
+  int u = 0;
 #if CV_SIMD128
-    // The k rows' counts summed in registers, 16 columns at a time (no
-    // unsigned byte compare in SSE2 for GCC to vectorise the loop with).
-    for (; u < simd_end; u += 16) {
-      u = std::min(u, w - 16);  // the last block overlaps the one before it: the same values again
-      cv::v_uint8x16 count = cv::v_setzero_u8();
-      for (int j = 0; j < k; ++j)  // count - 0xFF = count + 1 where the pixel is set
-        count = cv::v_sub_wrap(count, cv::v_load(rows[static_cast<std::size_t>(j)] + u) != cv::v_setzero_u8());
-      cv::v_store(col + u, count);
-    }
+  // The k rows' counts summed in registers, 16 columns at a time (no
+  // unsigned byte compare in SSE2 for GCC to vectorise the loop with).
+  for (; u < simd_end; u += 16) {
+    u = std::min(u, w - 16);  // the last block overlaps the one before it: the same values again
+    cv::v_uint8x16 count = cv::v_setzero_u8();
+    for (int j = 0; j < k; ++j)  // count - 0xFF = count + 1 where the pixel is set
+      count = cv::v_sub_wrap(count, cv::v_load(rows[static_cast<std::size_t>(j)] + u) != cv::v_setzero_u8());
+    cv::v_store(col + u, count);
+  }
 #endif
-    for (; u < w; ++u) {
-      int count = 0;
-      for (int j = 0; j < k; ++j) count += rows[static_cast<std::size_t>(j)][u] != 0;
-      col[u] = static_cast<std::uint8_t>(count);
-    }
-    for (int j = 1; j <= a; ++j) {
-      col[-j] = col[0];
-      col[w - 1 + j] = col[w - 1];
-    }
-    auto* out = dst.ptr<std::uint8_t>(v);
-    u = 0;
+  for (; u < w; ++u) {
+    int count = 0;
+    for (int j = 0; j < k; ++j) count += rows[static_cast<std::size_t>(j)][u] != 0;
+    col[u] = static_cast<std::uint8_t>(count);
+  }
+  for (int j = 1; j <= a; ++j) {  // the replicated border
+    col[-j] = col[0];
+    col[w - 1 + j] = col[w - 1];
+  }
+  u = 0;
 #if CV_SIMD128
-    // The window's k column counts summed in registers, 16 pixels at a time.
-    const cv::v_uint8x16 vmajority = cv::v_setall_u8(static_cast<std::uint8_t>(majority));
-    for (; u < simd_end; u += 16) {
-      u = std::min(u, w - 16);
-      cv::v_uint8x16 sum = cv::v_load(col + u - a);
-      for (int dx = 1 - a; dx <= a; ++dx) sum = cv::v_add_wrap(sum, cv::v_load(col + u + dx));
-      cv::v_store(out + u, sum > vmajority);
-    }
+  // The window's k column counts summed in registers, 16 pixels at a time.
+  const cv::v_uint8x16 vmajority = cv::v_setall_u8(static_cast<std::uint8_t>(majority));
+  for (; u < simd_end; u += 16) {
+    u = std::min(u, w - 16);
+    cv::v_uint8x16 sum = cv::v_load(col + u - a);
+    for (int dx = 1 - a; dx <= a; ++dx) sum = cv::v_add_wrap(sum, cv::v_load(col + u + dx));
+    cv::v_store(out + u, sum > vmajority);
+  }
 #endif
-    for (; u < w; ++u) {
-      int sum = 0;
-      for (int dx = -a; dx <= a; ++dx) sum += col[u + dx];
-      out[u] = sum > majority ? 255 : 0;
+  for (; u < w; ++u) {
+    int sum = 0;
+    for (int dx = -a; dx <= a; ++dx) sum += col[u + dx];
+    out[u] = sum > majority ? 255 : 0;
+  }
+}
+
+}  // namespace
+
+void Segmenter::erodeAndMedian(cv::Mat1b& fg, cv::Rect roi) {
+  // The erosion: cv::erode with a k x k rectangle (anchor at the centre, the
+  // image border never erodes), as two separable minimum passes; cv::erode
+  // builds a filter engine, with its allocations, on every call. Then the
+  // median of the eroded box (cv::medianBlur of that view: its border
+  // replicated at the box's edges). Row by row through two rings of rows
+  // that stay in the L1 cache, instead of two 640x480 planes written and
+  // read again (in the box): an output row is written over its input once
+  // every window that reads that input row has had it (the horizontal
+  // minima are taken before), so the result is the same.
+  const int ke = kernel_.empty() ? 1 : params_.segmentation.eroding_size;  // 1: no erosion
+  const int km = std::max(1, params_.segmentation.median_blur_size);         // 1: no median
+  const int w = fg.cols, h = fg.rows, ae = ke / 2, am = km / 2;
+  const int x0 = roi.x, x1 = roi.x + roi.width;
+  constexpr int kRing = 16;  // more rows than the largest window (15)
+  if (ring_.rows != 2 * kRing || ring_.cols != w) ring_.create(2 * kRing, w);  // minima by frame row, eroded rows by box row
+  row_.assign(static_cast<std::size_t>(w + 2 * ke), 255);  // 255 beyond the border: it never wins a minimum
+  column_counts_.resize(static_cast<std::size_t>(roi.width + 2 * am));
+  // The columns the horizontal windows of [x0, x1) read, inside the frame.
+  const int c0 = std::max(0, x0 - ae), c1 = std::min(w, x1 - ae + ke - 1);
+  const std::uint8_t* r = row_.data() + ke - ae;  // r[u + dx]: column u - ae + dx
+  int next_minima = std::max(0, roi.y - ae);       // the next frame row whose horizontal minima are due
+  int next_eroded = 0;                             // the next box row to erode
+  std::array<const std::uint8_t*, 16> rows{};
+  for (int v = 0; v < roi.height; ++v) {
+    for (const int last = std::min(roi.height - 1, v + am); next_eroded <= last; ++next_eroded) {
+      const int y = roi.y + next_eroded;
+      std::uint8_t* eroded = ring_.ptr<std::uint8_t>(kRing + next_eroded % kRing);
+      if (ke == 1) {
+        std::copy(fg.ptr<std::uint8_t>(y) + x0, fg.ptr<std::uint8_t>(y) + x1, eroded + x0);
+        continue;
+      }
+      const int first_row = std::max(0, y - ae), end_row = std::min(h, y - ae + ke);  // the window's rows in the frame
+      for (; next_minima < end_row; ++next_minima) {
+        const auto* in = fg.ptr<std::uint8_t>(next_minima);
+        std::copy(in + c0, in + c1, row_.data() + ke + c0);
+        windowMinima(r, ke, x0, x1, ring_.ptr<std::uint8_t>(next_minima % kRing));
+      }
+      int n = 0;
+      for (int yy = first_row; yy < end_row; ++yy) rows[static_cast<std::size_t>(n++)] = ring_.ptr<std::uint8_t>(yy % kRing);
+      rowMinima(rows, n, x0, x1, eroded);
     }
+    std::uint8_t* out = fg.ptr<std::uint8_t>(roi.y + v) + x0;
+    if (km == 1) {
+      const std::uint8_t* eroded = ring_.ptr<std::uint8_t>(kRing + v % kRing) + x0;
+      std::copy(eroded, eroded + roi.width, out);
+      continue;
+    }
+    for (int dy = -am; dy <= am; ++dy)
+      rows[static_cast<std::size_t>(dy + am)] =
+          ring_.ptr<std::uint8_t>(kRing + std::clamp(v + dy, 0, roi.height - 1) % kRing) + x0;
+    binaryMedianRow(rows, km, roi.width, column_counts_.data() + am, out);
   }
 }
 
@@ -533,22 +570,10 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     const int pad = std::max(kernel_.cols, 1) / 2 + std::max(median, 1) / 2 + 2;
     roi = cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad) & frame_rect;
   }
-  // Only the box of eroded_ is written and read (the median reads its view
-  // only, clamped to it), so nothing outside needs clearing.
-  eroded_.create(h, w);
   if (!roi.empty()) {
     // Erode (a defined rectangle: the 2012 kernel was uninitialised), then median.
-    cv::Mat1b fg = out.foreground(roi), eroded = eroded_(roi);
-    if (!kernel_.empty()) {
-      erodeRect(out.foreground, roi, params_.segmentation.eroding_size, eroded_);
-      if (median > 1)
-        binaryMedian(eroded, median, fg);
-      else
-        eroded.copyTo(fg);
-    } else if (median > 1) {
-      fg.copyTo(eroded);
-      binaryMedian(eroded, median, fg);
-    }
+    if (!kernel_.empty() || median > 1) erodeAndMedian(out.foreground, roi);
+    cv::Mat1b fg = out.foreground(roi);
     tracer_.trace(fg, roi.tl(), out.contours);
   } else {
     tracer_.trace(cv::Mat1b(), {0, 0}, out.contours);  // none; their buffers are kept

@@ -75,8 +75,9 @@ class Segmenter {
   // Returns the box of the foreground written into fg.
   cv::Rect thresholdAgainstBackground(const cv::Mat1w& depth, const cv::Mat1w& background, cv::Mat1b& fg) const;
   void foregroundWithoutBackground(const cv::Mat1w& depth, UserSegment& out);  // segmenter_without_background.cpp
-  void erodeRect(const cv::Mat1b& src, cv::Rect roi, int k, cv::Mat1b& dst);
-  void binaryMedian(const cv::Mat1b& src, int k, cv::Mat1b& dst);
+  // Erosion then median of `fg` inside `roi` (the foreground's box and the
+  // filters' reach), in place.
+  void erodeAndMedian(cv::Mat1b& fg, cv::Rect roi);
   // Also gives the component's median depth (metres).
   bool personSized(const std::vector<cv::Point>& contour, const cv::Mat1b& foreground, const cv::Mat1w& depth,
                    const CameraIntrinsics& camera, double& median_z);
@@ -115,8 +116,7 @@ class Segmenter {
   Params params_;
   BackgroundModel background_;
   RayTable rays_;
-  cv::Mat1b eroded_;
-  cv::Mat1b row_min_;                // the erosion's horizontal pass
+  cv::Mat1b ring_;                   // erodeAndMedian's rows: horizontal minima, eroded rows
   std::vector<std::uint8_t> row_;    // one input row with a 255 border
   std::vector<std::uint8_t> column_counts_;  // the median's, per column of the window's rows
   ContourTracer tracer_;
