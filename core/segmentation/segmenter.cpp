@@ -241,14 +241,28 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
       const cv::v_uint16x8 over = ((dv - bv) | (bv - dv)) - vthr;
       return cv::v_reinterpret_as_s16((dv == zero) | (~(bv == zero) & (over == zero)));
     };
-    for (; u + 16 <= depth.cols; u += 16) {
-      const cv::v_uint8x16 fore = ~cv::v_reinterpret_as_u8(cv::v_pack(notFore8(u), notFore8(u + 8)));
-      cv::v_store(f + u, fore);
+    const auto block16 = [&](int at) {
+      const cv::v_uint8x16 fore = ~cv::v_reinterpret_as_u8(cv::v_pack(notFore8(at), notFore8(at + 8)));
+      cv::v_store(f + at, fore);
       if (cv::v_check_any(fore)) {
-        if (first < 0) first = u;
-        last = u;
+        if (first < 0) first = at;
+        last = at;
       }
+    };
+    // Where the frame has no reading at all, 32 pixels (one 64-byte line of
+    // the background) are no foreground without reading the background: a
+    // background-removed frame is mostly that, and the background is cold.
+    for (; u + 32 <= depth.cols; u += 32) {
+      const cv::v_uint16x8 any = cv::v_load(d + u) | cv::v_load(d + u + 8) | cv::v_load(d + u + 16) | cv::v_load(d + u + 24);
+      if (!cv::v_check_any(any != zero)) {
+        cv::v_store(f + u, cv::v_setzero_u8());
+        cv::v_store(f + u + 16, cv::v_setzero_u8());
+        continue;
+      }
+      block16(u);
+      block16(u + 16);
     }
+    for (; u + 16 <= depth.cols; u += 16) block16(u);
 #endif
     const int tail = u;
     for (; u < depth.cols; ++u) {
