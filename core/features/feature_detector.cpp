@@ -102,17 +102,25 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   out.torso = map.pointAt(map.source.x, map.source.y);
   out.torso_pixel = {static_cast<float>(map.source.x * map.step), static_cast<float>(map.source.y * map.step)};
 
-  // Nearest-neighbour resize of the working map to the iso-patch grid.
-  resized_.create(rh, rw);
-  source_x_.resize(static_cast<std::size_t>(rw));
-  for (int x = 0; x < rw; ++x) source_x_[static_cast<std::size_t>(x)] = std::min(map.width - 1, x * map.width / rw);
-  for (int y = 0; y < rh; ++y) {
-    const int sy = std::min(map.height - 1, y * map.height / rh);
-    auto* row = resized_.ptr<float>(y);
-    for (int x = 0; x < rw; ++x) row[x] = map.distanceAt(source_x_[static_cast<std::size_t>(x)], sy);
+  // Nearest-neighbour resize of the working map to the iso-patch grid; at
+  // the working grid's own size (the default) that is the map itself, read
+  // in place (a view: 77 KB less written and read again per frame).
+  cv::Mat1f resized;
+  if (rw == map.width && rh == map.height) {
+    resized = map.distance();
+  } else {
+    resized_.create(rh, rw);
+    source_x_.resize(static_cast<std::size_t>(rw));
+    for (int x = 0; x < rw; ++x) source_x_[static_cast<std::size_t>(x)] = std::min(map.width - 1, x * map.width / rw);
+    for (int y = 0; y < rh; ++y) {
+      const int sy = std::min(map.height - 1, y * map.height / rh);
+      auto* row = resized_.ptr<float>(y);
+      for (int x = 0; x < rw; ++x) row[x] = map.distanceAt(source_x_[static_cast<std::size_t>(x)], sy);
+    }
+    resized = resized_;
   }
   // 3x3 median against speckle; it must not grow the body, only smooth it.
-  cv::medianBlur(resized_, smoothed_, 3);
+  cv::medianBlur(resized, smoothed_, 3);
   const float band_width = static_cast<float>(std::max(1e-3, params_.iso_patch_width));
   // Bands and patch labels on a grid with a one-cell border off the body
   // (band -1), so the flood below needs no bounds checks.
@@ -125,7 +133,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   // by cell index (no division back to x and y per cell).
   smoothed_padded_.create(rh + 2, ps);
   for (int y = 0; y < rh; ++y) {
-    const auto* r = resized_.ptr<float>(y);
+    const auto* r = resized.ptr<float>(y);
     const auto* s = smoothed_.ptr<float>(y);
     auto* b = bands_.ptr<int>(y + 1) + 1;
     b[-1] = b[rw] = -1;
