@@ -156,11 +156,23 @@ void clearRect(cv::Mat1b& m, cv::Rect rect) {
 
 }  // namespace
 
-void Segmenter::clearOutput(cv::Mat1b& image, const Written& written) {
-  if (image.data == written.buffer.data && image.size() == written.buffer.size() && image.step == written.buffer.step)
-    clearRect(image, written.area);
-  else
+void Segmenter::clearOutput(cv::Mat1b& image, const Written& written, cv::Rect keep) {
+  if (image.data != written.buffer.data || image.size() != written.buffer.size() || image.step != written.buffer.step) {
     fillMat(image, std::uint8_t{0});
+    return;
+  }
+  // The written area without `keep`: the rows above and below it, and
+  // beside it on its rows.
+  const cv::Rect area = written.area;
+  keep &= area;
+  if (keep.empty()) {
+    clearRect(image, area);
+    return;
+  }
+  clearRect(image, cv::Rect(area.x, area.y, area.width, keep.y - area.y));
+  clearRect(image, cv::Rect(area.x, keep.y + keep.height, area.width, area.y + area.height - keep.y - keep.height));
+  clearRect(image, cv::Rect(area.x, keep.y, keep.x - area.x, keep.height));
+  clearRect(image, cv::Rect(keep.x + keep.width, keep.y, area.x + area.width - keep.x - keep.width, keep.height));
 }
 
 int Segmenter::gapFor(int width) { return std::max(4, width / 50); }
@@ -727,8 +739,13 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   }
 
   const auto tracked_id = static_cast<std::uint8_t>(out.user_id);
-  clearOutput(out.user_map, written_map_);
-  clearOutput(out.user_mask, written_mask_);
+  // Zero outside `area` (what is left of the last frame's); inside it each
+  // row is cleared just before its runs are written, while its lines are
+  // in the cache (a clear of the whole area first was evicted by the point
+  // cloud's writes before the runs came: every line missed twice).
+  const cv::Rect rows_cleared = n > 0 ? area : cv::Rect();
+  clearOutput(out.user_map, written_map_, rows_cleared);
+  clearOutput(out.user_mask, written_mask_, rows_cleared);
   out.points.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));  // once: then never grows
   for (int v = area.y; v < area.y + area.height && n > 0; ++v) {
     const auto* l = labels_.ptr<std::uint8_t>(v);
@@ -736,7 +753,9 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
     auto* map = out.user_map.ptr<std::uint8_t>(v);
     auto* mask = out.user_mask.ptr<std::uint8_t>(v);
     const float ry = rays_.ry(v);
-    // Unlabelled pixels are nobody: already zero in the map and the mask.
+    std::memset(map + area.x, 0, static_cast<std::size_t>(area.width));
+    std::memset(mask + area.x, 0, static_cast<std::size_t>(area.width));
+    // Unlabelled pixels are nobody: zero in the map and the mask.
     // Along a run of one label the id is one value, so the map and the mask
     // are plain (vectorised) selects on "has a reading".
     const int end = area.x + area.width;

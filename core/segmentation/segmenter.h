@@ -110,8 +110,9 @@ class Segmenter {
       return *this;
     }
   };
-  // Zeroes `image`: only the written area when it is the written buffer.
-  static void clearOutput(cv::Mat1b& image, const Written& written);
+  // Zeroes `image` but for `keep` (which the caller clears): only the
+  // written area when it is the written buffer.
+  static void clearOutput(cv::Mat1b& image, const Written& written, cv::Rect keep);
 
   Params params_;
   BackgroundModel background_;
