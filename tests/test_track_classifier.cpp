@@ -371,6 +371,8 @@ TEST(HeadLabel, AYoungHeadStartsTheSkeletonAndTheHandsWaitForItsLifetime) {
   const Classified young = run(TrackClassifier::kYoungHeadAge, true);
   EXPECT_EQ(young.labels, (TrackLabels{{1, Role::Head}}));
   EXPECT_EQ(young.check(2, Role::RightHand).reason, R::WaitsForHead);
+  EXPECT_EQ(young.check(2, Role::RightHand).value, TrackClassifier::kYoungHeadAge);
+  EXPECT_EQ(young.check(2, Role::RightHand).limit, 10);
   const Classified old = run(10, true);  // head.min_lifetime
   EXPECT_EQ(roleOf(old.labels, 2), Role::RightHand);
 }

@@ -68,8 +68,8 @@ class Verdicts {
     if (failed) set(t, role, reason, value, limit);
     return failed;
   }
-  void setAll(FeatureRole role, VerdictReason reason, int other = -1) {
-    for (const auto& t : tracks_) set(t, role, reason, 0, 0, other);
+  void setAll(FeatureRole role, VerdictReason reason, int other = -1, double value = 0, double limit = 0) {
+    for (const auto& t : tracks_) set(t, role, reason, value, limit, other);
   }
   // A track that passed every check, with the quantity it is ranked by.
   void qualified(const Track& t, FeatureRole role, VerdictRanking ranking, double value, double limit) {
@@ -323,7 +323,8 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     // Hands wait for the head, one that has lived the head's lifetime (a
     // younger one may already carry the skeleton: ClassifierCues::waiting).
     if (head_role && (!head || head->age < c.head_min_lifetime)) {
-      why.setAll(role, VerdictReason::WaitsForHead);
+      // (value / limit: the young head's age and the lifetime)
+      why.setAll(role, VerdictReason::WaitsForHead, -1, head ? head->age : 0, head ? c.head_min_lifetime : 0);
       continue;
     }
     const Track* best = nullptr;

@@ -26,7 +26,9 @@ std::string reasonText(const RoleCheck& c) {
     case R::LabelledOther: return "holds another role";
     case R::Extrapolated: return "extrapolated (no feature this frame)";
     case R::Protrusion: return "a protrusion's tip: a hand only, and only where no extremum qualifies";
-    case R::WaitsForHead: return "hands wait for the head";
+    case R::WaitsForHead:
+      if (l > 0) return format("hands wait for the head (a young one: %.0f of %.0f frames)", v, l);
+      return "hands wait for the head";
     case R::TooYoung: return format("too young: %.0f of %.0f frames", v, l);
     case R::TooFast: return format("too fast: mean speed %.3f m/frame, at most %.3f", v, l);
     case R::NotAboveTorso: return format("not high enough: %.2f m above the torso, needs more than %.2f", v, l);
