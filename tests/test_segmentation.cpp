@@ -52,6 +52,39 @@ TEST(Segmentation, EmptyBackgroundMasksNothing) {
   EXPECT_GT(out.user_pixels, 1500);
 }
 
+// The segmenter's erosion and median (one pass through rings of rows, only
+// over the foreground's box) give cv::erode (a k x k rectangle) and then
+// cv::medianBlur over the whole frame, bit for bit: random masks, boxes at the
+// frame's edges, narrower than 16 pixels, one row high, every kernel size.
+TEST(Segmentation, TheErosionAndMedianAreOpenCVsBitForBit) {
+  cv::RNG rng(7);
+  for (int trial = 0; trial < 120; ++trial) {
+    const int ke = trial % 16;           // 0 and 1: no erosion
+    const int km = 1 + 2 * (trial % 8);  // 1: no median
+    SCOPED_TRACE(testing::Message() << "trial " << trial << ", erode " << ke << ", median " << km);
+    // A box anywhere, edges included, 1 to 60 pixels each way, half of it set.
+    const int bw = 1 + rng.uniform(0, 60), bh = trial % 10 == 0 ? 1 : 1 + rng.uniform(0, 60);
+    const cv::Rect box(rng.uniform(-8, kW - bw + 8), rng.uniform(-8, kH - bh + 8), bw, bh);
+    cv::Mat1w depth(kH, kW, std::uint16_t{0});
+    const cv::Rect inside = box & cv::Rect(0, 0, kW, kH);
+    for (int y = inside.y; y < inside.br().y; ++y)
+      for (int x = inside.x; x < inside.br().x; ++x)
+        if (rng.uniform(0, 4) > 0) depth(y, x) = 1500;
+    Segmenter::Params p = params();
+    p.segmentation.eroding_size = ke;
+    p.segmentation.median_blur_size = km;
+    Segmenter seg(p);
+    UserSegment out;
+    seg.process(cv::Mat1w(kH, kW, std::uint16_t{0}), kCamera, out);  // an empty background
+    seg.process(depth, kCamera, out);
+
+    cv::Mat1b expected = depth > 0;
+    if (ke > 1) cv::erode(expected, expected, cv::getStructuringElement(cv::MORPH_RECT, {ke, ke}));
+    if (km > 1) cv::medianBlur(expected, expected, km);
+    EXPECT_EQ(cv::countNonZero(out.foreground != expected), 0);
+  }
+}
+
 TEST(Segmentation, FirstFrameWithThePersonFindsNobodyAndDoesNotBreak) {
   Segmenter seg(params());
   UserSegment out;
