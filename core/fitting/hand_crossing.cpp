@@ -6,7 +6,7 @@ namespace opensf {
 namespace {
 
 // Across the body (metres, reference size): hands this far apart are apart,
-// this near are together, and part again past the middle of the two.
+// this near are together, and part again beyond kParted.
 constexpr double kApart = 0.2;
 constexpr double kTogether = 0.12;
 constexpr double kParted = 0.15;
@@ -63,7 +63,9 @@ bool followHandCrossing(HandCrossingState& state, TrackLabels& labels, const std
   }
   if (gap <= kParted * size) return false;  // still together
   state.met = false;
-  state.frames_since_apart = 0;
+  // Parted, not apart: another meeting needs the hands apart first (hands
+  // held about kParted apart would otherwise meet and part every frame).
+  state.frames_since_apart = kClosingFrames + 1;
   state.crossed = !state.crossed;  // they passed each other
   const bool bounced = side == state.side_before;  // ... but the tracks came back on their own sides
   if (bounced) {

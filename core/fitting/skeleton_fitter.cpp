@@ -481,6 +481,7 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
   if (dataEnergy(in, facing_camera) < kClearlyLowerEnergy * kept_energy) {
     pose = facing_camera;  // the targets are this pose's (dataEnergy found them)
     for (TrackVerdict& v : out.verdicts) v.role = otherHand(v.role);
+    state_.crossing = {};  // the labels now go by their sides
     return;
   }
   swapHandLabels(in);

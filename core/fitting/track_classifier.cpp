@@ -111,8 +111,9 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
                                const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
                                TrackLabels& labels, std::vector<TrackVerdict>* verdicts,
                                const ClassifierCues& cues) const {
-  // A label stays until its track is lost (the tracker drops it); hand
-  // labels may also give way below.
+  // A label stays until its track is lost (the tracker drops it); a young
+  // head's is chosen again each frame, and the head's, hands' and feet's
+  // may give way below.
   std::erase_if(labels, [&](const auto& l) { return findTrack(tracks, l.first) == nullptr; });
   Verdicts why(verdicts, tracks);
   for (const auto& [id, role] : labels) why.set(*findTrack(tracks, id), role, VerdictReason::Kept);
@@ -169,13 +170,16 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     return std::hypot(t.relative.x(), body_depth ? t.position.z() - cues.body_depth : t.relative.z());
   };
   // A head label younger than the lifetime is provisional (it started the
-  // skeleton, ClassifierCues::waiting): chosen again each frame, the highest young
-  // candidate, since the tracker can move a young id from the head to a
-  // shoulder as the person walks in (1.90 m, synthetic:still).
+  // skeleton, ClassifierCues::waiting): chosen again each frame, the highest
+  // candidate at least kYoungHeadAge frames old, since the tracker can move a
+  // young id from the head to a shoulder as the person walks in (1.90 m,
+  // synthetic:still).
   // (The manual's rules, fitting.classify_by_motion, keep the lifetime.)
   bool provisional = cues.waiting && !params_.by_motion;
-  if (const Track* held = trackOf(labels, tracks, kHead);
-      held && held->age < c.head_min_lifetime && !params_.by_motion) {
+  // (A young label whose track is extrapolated this frame stays: refused as
+  // not free, it would go to a shoulder's bump or to nobody.)
+  if (const Track* held = trackOf(labels, tracks, kHead); held && held->age < c.head_min_lifetime &&
+                                                          held->state == TrackState::Measured && !params_.by_motion) {
     std::erase_if(labels, [](const auto& l) { return l.second == kHead; });
     provisional = true;
   }
@@ -264,8 +268,8 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // the hand hangs free; given while walking in side-on, it stays on a lost
   // track while the hand swings free. A label gives way to a free, qualifying
   // track on its side when its own track is clearly across the body, or much
-  // nearer the centre along the body. Crossed hands keep theirs: no free hand
-  // waits.
+  // nearer the centre along the body. Crossed hands (ClassifierCues::
+  // hands_crossed) are checked against the sides turned round.
   const double across = kClearlyAcross * size;
   const double farther = kClearlyFarther * size;
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {

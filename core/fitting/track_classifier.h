@@ -1,7 +1,8 @@
 #pragma once
 // The classificators: which feature track is the head, a hand, a foot or the
 // manipulator's end. The manual's rules with their parameters: a label is
-// given once a track qualifies and stays until the track is lost; hands wait
+// given once a track qualifies and stays until the track is lost (a young
+// head's, ClassifierCues::waiting, is chosen again each frame); hands wait
 // for the head; left and right are the person's own, split across the body:
 // by the side of the plane through the torso, the head and the direction the
 // torso faces (facing the camera, the person's left hand is on the image's
