@@ -18,21 +18,13 @@ constexpr int kClosingFrames = 10;
 // reference size) where they meet: crossed arms lie on the chest.
 constexpr double kInFront = 0.05;
 
-const Track* trackFor(const TrackLabels& labels, const std::vector<Track>& tracks, FeatureRole role) {
-  for (const auto& [id, r] : labels)
-    if (r == role)
-      for (const auto& t : tracks)
-        if (t.id == id) return &t;
-  return nullptr;
-}
-
 }  // namespace
 
 bool followHandCrossing(HandCrossingState& state, TrackLabels& labels, const std::vector<Track>& tracks,
                         const Eigen::Vector3d& torso, const Eigen::Vector3d& right, double size,
                         bool facing_camera) {
-  const Track* left = trackFor(labels, tracks, FeatureRole::LeftHand);
-  const Track* rightHand = trackFor(labels, tracks, FeatureRole::RightHand);
+  const Track* left = trackOf(labels, tracks, FeatureRole::LeftHand);
+  const Track* rightHand = trackOf(labels, tracks, FeatureRole::RightHand);
   if (!left && !rightHand) {
     state = {};  // hands labelled afresh go by their sides
     return false;
@@ -69,10 +61,7 @@ bool followHandCrossing(HandCrossingState& state, TrackLabels& labels, const std
   state.crossed = !state.crossed;  // they passed each other
   const bool bounced = side == state.side_before;  // ... but the tracks came back on their own sides
   if (bounced) {
-    for (auto& l : labels) {
-      if (l.second == FeatureRole::LeftHand) l.second = FeatureRole::RightHand;
-      else if (l.second == FeatureRole::RightHand) l.second = FeatureRole::LeftHand;
-    }
+    swapHandLabels(labels);
   }
   state.side_before = -state.side_before;  // the labels' side now
   return bounced;

@@ -97,12 +97,6 @@ double toeReach(const std::vector<Eigen::Vector3f>& points, std::vector<float>& 
   return shins[shins.size() / 2] - feet[feet.size() / 10];
 }
 
-FeatureRole otherHand(FeatureRole role) {
-  if (role == FeatureRole::LeftHand) return FeatureRole::RightHand;
-  if (role == FeatureRole::RightHand) return FeatureRole::LeftHand;
-  return role;
-}
-
 float confidenceFromDistance(double d) { return static_cast<float>(std::clamp(1.0 - d / 0.2, 0.5, 1.0)); }
 
 }  // namespace
@@ -215,15 +209,6 @@ Eigen::Vector3d SkeletonFitter::facing(const PoseVector& pose) const {
   return {-std::sin(yaw), 0, -std::cos(yaw)};
 }
 
-const Track* SkeletonFitter::labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const {
-  for (const auto& [id, r] : state_.labels) {
-    if (r != role) continue;
-    for (const auto& t : tracks)
-      if (t.id == id) return &t;
-  }
-  return nullptr;
-}
-
 void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed, double size) {
   const auto& joints = model_->joints;
   auto& targets = problem_->targets;
@@ -236,7 +221,7 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
     Eigen::Vector3f found;
     switch (def.energy) {
       case JointEnergy::Feature: {
-        const Track* track = labelledTrack(in.tracks, def.role);
+        const Track* track = trackOf(state_.labels, in.tracks, def.role);
         if (track && track->state == TrackState::Measured) {
           t = {true, true, behindSurface(track->position, def.radius * size), kFeatureWeight};
           // A head younger than its lifetime (it started the skeleton:
@@ -384,14 +369,14 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
 // Hands that pass each other in front of the body come back from the
 // tracker on their own sides (hand_crossing.h): the labels follow the hands.
 void SkeletonFitter::followCrossedHands(const FitInput& in, SkeletonResult& out) {
-  const Track* head = labelledTrack(in.tracks, FeatureRole::Head);
+  const Track* head = trackOf(state_.labels, in.tracks, FeatureRole::Head);
   if (!head) return;
   const Eigen::Vector3d torso = toDouble(in.features.torso);
   const Eigen::Vector3d right = facing(state_.pose).cross(toDouble(head->position) - torso);
   const bool facing_camera = yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw;
   if (followHandCrossing(state_.crossing, state_.labels, in.tracks, torso, right, state_.pose[kinematics_->sizeIndex()],
                          facing_camera))
-    for (TrackVerdict& v : out.verdicts) v.role = otherHand(v.role);
+    swapHandVerdicts(out.verdicts);
 }
 
 void SkeletonFitter::minimise(const FitInput& in, PoseVector& pose, int rounds, SkeletonResult& out) {
@@ -439,12 +424,12 @@ double SkeletonFitter::dataEnergy(const FitInput& in, const PoseVector& pose) {
 }
 
 void SkeletonFitter::buildPath(const FitInput& in, FeatureRole role) {
-  const Track* track = labelledTrack(in.tracks, role);
+  const Track* track = trackOf(state_.labels, in.tracks, role);
   nearest_.buildPath(pathSlot(role), in.features, track ? track->feature : -1, in.geodesic);
 }
 
 void SkeletonFitter::swapHandLabels(const FitInput& in) {
-  for (auto& label : state_.labels) label.second = otherHand(label.second);
+  opensf::swapHandLabels(state_.labels);
   buildPath(in, FeatureRole::LeftHand);
   buildPath(in, FeatureRole::RightHand);
 }
@@ -465,8 +450,8 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
   if (yaw_dof_ < 0 || state_.heading_centre != 0 || std::abs(pose[yaw_dof_]) < kTurnedYaw ||
       state_.walk.norm() > kWalkingSpeed)
     return;
-  const Track* left = labelledTrack(in.tracks, FeatureRole::LeftHand);
-  const Track* right = labelledTrack(in.tracks, FeatureRole::RightHand);
+  const Track* left = trackOf(state_.labels, in.tracks, FeatureRole::LeftHand);
+  const Track* right = trackOf(state_.labels, in.tracks, FeatureRole::RightHand);
   if (!left || !right || left->state != TrackState::Measured || right->state != TrackState::Measured) return;
   if (!(toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera)) return;
 
@@ -480,7 +465,7 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
   minimise(in, facing_camera, std::max(params_.fitting.ccd_max_iter, kSwappedHandsRounds), out);
   if (dataEnergy(in, facing_camera) < kClearlyLowerEnergy * kept_energy) {
     pose = facing_camera;  // the targets are this pose's (dataEnergy found them)
-    for (TrackVerdict& v : out.verdicts) v.role = otherHand(v.role);
+    swapHandVerdicts(out.verdicts);
     state_.crossing = {};  // the labels now go by their sides
     return;
   }
@@ -529,7 +514,7 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
         break;
     }
     if (def.energy == JointEnergy::Feature) {
-      const Track* track = labelledTrack(in.tracks, def.role);
+      const Track* track = trackOf(state_.labels, in.tracks, def.role);
       sj.track_id = track ? track->id : -1;
     }
     ++o;

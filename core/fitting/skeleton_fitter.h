@@ -126,7 +126,6 @@ class SkeletonFitter {
   void followCrossedHands(const FitInput& in, SkeletonResult& out);
   void tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
-  const Track* labelledTrack(const std::vector<Track>& tracks, FeatureRole role) const;
   int pathSlot(FeatureRole role) const { return static_cast<int>(role); }
   void updateWalk(const FeatureSet& features, const std::optional<Eigen::Vector3f>& body);
   void updateHeading(PoseProblem& problem);

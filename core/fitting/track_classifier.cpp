@@ -7,10 +7,6 @@
 
 namespace opensf {
 
-bool hasRole(const TrackLabels& labels, FeatureRole role) {
-  return std::any_of(labels.begin(), labels.end(), [role](const auto& l) { return l.second == role; });
-}
-
 namespace {
 
 const Track* findTrack(const std::vector<Track>& tracks, int id) {
@@ -19,14 +15,40 @@ const Track* findTrack(const std::vector<Track>& tracks, int id) {
   return nullptr;
 }
 
-bool labelled(const TrackLabels& labels, int id) {
-  return std::any_of(labels.begin(), labels.end(), [id](const auto& l) { return l.first == id; });
+}  // namespace
+
+bool hasRole(const TrackLabels& labels, FeatureRole role) {
+  return std::any_of(labels.begin(), labels.end(), [role](const auto& l) { return l.second == role; });
 }
 
 const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks, FeatureRole role) {
   for (const auto& l : labels)
     if (l.second == role) return findTrack(tracks, l.first);
   return nullptr;
+}
+
+FeatureRole otherHand(FeatureRole role) {
+  if (role == FeatureRole::LeftHand) return FeatureRole::RightHand;
+  if (role == FeatureRole::RightHand) return FeatureRole::LeftHand;
+  return role;
+}
+
+void swapHandLabels(TrackLabels& labels) {
+  for (auto& label : labels) label.second = otherHand(label.second);
+}
+
+void swapHandVerdicts(std::vector<TrackVerdict>& verdicts) {
+  for (TrackVerdict& v : verdicts) {
+    v.role = otherHand(v.role);
+    std::swap(v.checks[static_cast<std::size_t>(FeatureRole::LeftHand)],
+              v.checks[static_cast<std::size_t>(FeatureRole::RightHand)]);
+  }
+}
+
+namespace {
+
+bool labelled(const TrackLabels& labels, int id) {
+  return std::any_of(labels.begin(), labels.end(), [id](const auto& l) { return l.first == id; });
 }
 
 constexpr double kGeometricHeadReach = 2.5;

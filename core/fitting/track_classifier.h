@@ -29,6 +29,13 @@ namespace opensf {
 
 using TrackLabels = std::vector<std::pair<int, FeatureRole>>;  // track id -> role
 bool hasRole(const TrackLabels& labels, FeatureRole role);
+// The track labelled `role`, nullptr when none is (or its track is gone).
+const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks, FeatureRole role);
+// The other hand's role (other roles unchanged).
+FeatureRole otherHand(FeatureRole role);
+// The hand labels exchanged; the verdicts' roles and hand checks exchanged.
+void swapHandLabels(TrackLabels& labels);
+void swapHandVerdicts(std::vector<TrackVerdict>& verdicts);
 
 // What the fitter knows beyond the tracks.
 struct ClassifierCues {
