@@ -198,10 +198,11 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // synthetic:still).
   // (The manual's rules, fitting.classify_by_motion, keep the lifetime.)
   bool provisional = cues.waiting && !params_.by_motion;
-  // (A young label whose track is extrapolated this frame stays: refused as
-  // not free, it would go to a shoulder's bump or to nobody.)
-  if (const Track* held = trackOf(labels, tracks, kHead); held && held->age < c.head_min_lifetime &&
-                                                          held->state == TrackState::Measured && !params_.by_motion) {
+  // Also when its track is extrapolated this frame (refused as not free):
+  // kept there instead, the young label stayed on the stale track and 1.90 m
+  // went 6.2 -> 6.9 cm.
+  if (const Track* held = trackOf(labels, tracks, kHead);
+      held && held->age < c.head_min_lifetime && !params_.by_motion) {
     std::erase_if(labels, [](const auto& l) { return l.second == kHead; });
     provisional = true;
   }
