@@ -2,6 +2,7 @@
 // and the fitted skeleton on synthetic and real frames.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <initializer_list>
 #include <set>
 
@@ -720,13 +721,18 @@ TEST(SkeletonFitting, WalkingInTheSkeletonWaitsForTheHead) {
 // the skeleton, reported inferred until the lifetime; at 1.90 m a young id
 // moved to the shoulder and took the label with it (held: 1.90 m, 6.2 ->
 // 6.9 cm), so a young label is chosen again each frame.
+// synthetic:still (walks in side-on, then stands) for a person `height` tall.
+void runStill(double height, const std::function<bool(const FrameResult&)>& on_frame) {
+  ParamSet params;
+  params.synthetic.height = height;
+  test::runPipeline("synthetic:still", params, on_frame);
+}
+
 TEST(SkeletonFitting, WalkingInTheHeadIsShownBeforeItsLifetime) {
   for (const double height : {1.75, 1.90}) {
     SCOPED_TRACE(height);
-    ParamSet params;
-    params.synthetic.height = height;
     int inferred_heads = 0, first_tracked_head = -1;
-    test::runPipeline("synthetic:still", params, [&](const FrameResult& r) {
+    runStill(height, [&](const FrameResult& r) {
       if (!r.skeleton.fitted) return true;
       const SkeletonJoint* head = r.skeleton.find("head");
       const JointTruth* truth = truthOf(r, "head");
@@ -745,16 +751,13 @@ TEST(SkeletonFitting, WalkingInTheHeadIsShownBeforeItsLifetime) {
 }
 
 // A hand no track has been labelled with yet is not made up (inferred):
-// walking in side-on,
-// the far hand hung in front of the torso in the pose, and the hands'
-// extrapolator (foremost body point) put it on the near side, 57-61 cm off
-// (synthetic:still, frames 47-50).
+// walking in side-on, the far hand hung in front of the torso in the pose,
+// and the hands' extrapolator (foremost body point) put it on the near side,
+// 57-61 cm off (synthetic:still, frames 47-50).
 TEST(SkeletonFitting, AHandNotSeenYetIsNotMadeUp) {
   for (const double height : {1.75, 1.90}) {
     SCOPED_TRACE(height);
-    ParamSet params;
-    params.synthetic.height = height;
-    test::runPipeline("synthetic:still", params, [&](const FrameResult& r) {
+    runStill(height, [&](const FrameResult& r) {
       if (r.index > 70) return false;
       for (const char* name : {"left_hand", "right_hand"}) {
         const SkeletonJoint* hand = r.skeleton.find(name);
