@@ -29,8 +29,9 @@ struct HandCrossingState {
 // any length > 0), `torso` the torso point, `size` the fitted size (scales
 // the distances), `facing_camera` whether the fit faces the camera (side-on
 // the hands swing one behind the other, and across the body is depth, where
-// a facing a little off puts them together). Exchanges the hand labels in `labels` where the hands
-// passed each other but their tracks did not; true when it did.
+// a facing a little off puts them together). Exchanges the hand labels in
+// `labels` where the hands passed each other but their tracks did not; true
+// when it did.
 bool followHandCrossing(HandCrossingState& state, TrackLabels& labels, const std::vector<Track>& tracks,
                         const Eigen::Vector3d& torso, const Eigen::Vector3d& right, double size,
                         bool facing_camera);
