@@ -636,6 +636,25 @@ TEST(SkeletonFitting, CrossedHandsKeepTheirLabelsThroughTheCrossing) {
   }
 }
 
+// synthetic:reach_forward stretches both arms toward the camera (frames
+// 100-210). The yaw sways by 30-45 degrees there, and the turn-round
+// hypothesis (facing the camera, hand labels exchanged, the arms crossed in
+// front) scored lower in six frames, each hand then 30 cm off. A fit that has
+// not turned side-on since it last faced the camera has not turned round.
+TEST(SkeletonFitting, ReachingTowardTheCameraTheHandsKeepTheirSides) {
+  JointScorer scorer;
+  test::runPipeline("synthetic:reach_forward", {}, [&](const FrameResult& r) {
+    if (r.index >= 100) scorer.add(r.index, r.skeleton, *r.truth);
+    return r.index < 210;
+  });
+  for (const auto& j : scorer.summary().joints) {
+    if (j.name != "left_hand" && j.name != "right_hand") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 100);
+    EXPECT_EQ(j.within10(), 1.0);
+  }
+}
+
 // Above the manual's 0.3 m search radius the fit fell off a cliff (55 cm
 // mean on synthetic:still at 0.35 m): a long-lived bump just above the torso
 // took the head, and a hand's id moved to a foot. Both rules are in the

@@ -445,11 +445,17 @@ void SkeletonFitter::swapHandLabels(const FitInput& in) {
 // are what tells front from back here: a back view is a front view mirrored
 // with the labels swapped, the same in depth but for the feet (without that
 // check, synthetic:turn 8.1 -> 14 cm). Where the toe cue is weak (the
-// synthetic person at 1.60 m) nothing is tried.
+// synthetic person at 1.60 m) nothing is tried. Only a fit that has turned
+// (nearly) side-on since it last faced the camera may have turned round: arms
+// reaching toward the camera sway the yaw by 30-45 degrees, and the
+// hypothesis with the hands exchanged, arms crossed in front, scored lower
+// there (synthetic:reach_forward: both hands 30 cm off in frames 125-163).
 void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
-  if (yaw_dof_ < 0 || state_.heading_centre != 0 || std::abs(pose[yaw_dof_]) < kTurnedYaw ||
-      state_.walk.norm() > kWalkingSpeed)
-    return;
+  if (yaw_dof_ < 0) return;
+  const double turned = std::abs(pose[yaw_dof_]);
+  if (turned >= kTurnedRoundYaw) state_.turned_round = true;
+  if (turned < kTurnedYaw) state_.turned_round = false;
+  if (!state_.turned_round || state_.heading_centre != 0 || state_.walk.norm() > kWalkingSpeed) return;
   const Track* left = trackOf(state_.labels, in.tracks, FeatureRole::LeftHand);
   const Track* right = trackOf(state_.labels, in.tracks, FeatureRole::RightHand);
   if (!left || !right || left->state != TrackState::Measured || right->state != TrackState::Measured) return;

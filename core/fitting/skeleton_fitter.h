@@ -52,6 +52,7 @@ struct FitterState {
   Eigen::Vector2f body_walk{0, 0};
   float body_rise = 0;
   int away_frames = 0;
+  bool turned_round = false;  // turned kTurnedRoundYaw since it last faced the camera
   HandCrossingState crossing;  // hands crossed in front of the body
 };
 
@@ -91,10 +92,12 @@ class SkeletonFitter {
   static constexpr double kTurnedAway = 70;
   static constexpr double kWalkingRise = 0.5;
   // The other hypothesis (facing the camera, hand labels exchanged) is tried
-  // when the fit is turned at least this far (degrees) and the toes reach
-  // this far toward the camera (metres); it stays when its energy is below
-  // this share of the fit's; it gets at least this many rounds.
+  // when the fit is turned at least kTurnedYaw (degrees), has turned at least
+  // kTurnedRoundYaw since it last faced the camera (within kTurnedYaw), and
+  // the toes reach this far toward the camera (metres); it stays when its
+  // energy is below this share of the fit's; it gets at least this many rounds.
   static constexpr double kTurnedYaw = 20;
+  static constexpr double kTurnedRoundYaw = 70;
   static constexpr double kToesTowardCamera = 0.055;
   static constexpr double kClearlyLowerEnergy = 0.8;
   static constexpr int kSwappedHandsRounds = 3;
