@@ -152,6 +152,46 @@ TEST(Geodesic, TheUsersBoxGivesTheWholeMasksMap) {
   EXPECT_GE(with_user, 5);
 }
 
+TEST(Geodesic, AReusedOutputGivesAFreshOnesMap) {
+  // The mapper clears only the cells it wrote into the output last frame:
+  // users of other boxes one after the other (and nobody) through one output
+  // must give the grids a fresh output gets, byte for byte; so must a copy of
+  // the mapper (it did not write the output) and another output in between.
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  const auto camera = CameraIntrinsics::kinectV1(640, 480);
+  Segmenter segmenter{Segmenter::Params{}};
+  UserSegment segment;
+  segmenter.process(cv::Mat1w(480, 640, std::uint16_t{0}), camera, segment);  // background-removed frames
+  GeodesicMapper mapper;
+  GeodesicMap reused, other;
+  int compared = 0;
+  for (const char* name : {"depth-data-1070905432.png", "depth-data-1399145206.png", "depth-data-1028894671.png",
+                           "depth-data-1166565565.png", "", "depth-data-1045879925.png", "depth-data-1058893191.png"}) {
+    SCOPED_TRACE(name);
+    const cv::Mat1w depth = *name ? readDepthPng(dir / name) : cv::Mat1w(480, 640, std::uint16_t{0});
+    segmenter.process(depth, camera, segment);
+    GeodesicMap fresh;
+    GeodesicMapper(mapper.params()).process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, fresh);
+    const auto expectFresh = [&](const GeodesicMap& map) {
+      EXPECT_EQ(fresh.reached_pixels, map.reached_pixels);
+      EXPECT_EQ(fresh.island_pixels, map.island_pixels);
+      EXPECT_TRUE(sameBytes(fresh.distance_padded, map.distance_padded));
+      EXPECT_TRUE(sameBytes(fresh.predecessor_padded, map.predecessor_padded));
+      EXPECT_TRUE(sameBytes(fresh.points_padded, map.points_padded));
+      EXPECT_TRUE(sameBytes(fresh.islands, map.islands));
+    };
+    mapper.process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, reused);
+    expectFresh(reused);
+    if (++compared % 3 == 0) {
+      GeodesicMapper copy = mapper;  // it did not write reused's buffers
+      copy.process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, reused);
+      expectFresh(reused);
+      mapper.process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, other);
+      expectFresh(other);
+    }
+  }
+}
+
 TEST(Geodesic, EmptyInputsGiveAnEmptyMap) {
   GeodesicMapper mapper;
   GeodesicMap map;

@@ -45,6 +45,41 @@ void GeodesicMap::pathToSource(int x, int y, std::vector<cv::Point>& path) const
   }
 }
 
+bool GeodesicMapper::Written::wrote(const GeodesicMap& map) const {
+  const auto same = [](const cv::Mat& held, const cv::Mat& image) {
+    return !held.empty() && held.data == image.data && held.size() == image.size() && held.step == image.step &&
+           held.type() == image.type();
+  };
+  return same(distance, map.distance_padded) && same(predecessor, map.predecessor_padded) &&
+         same(points, map.points_padded) && same(islands, map.islands);
+}
+
+void GeodesicMapper::clearCells(GeodesicMap& out, cv::Rect area, cv::Rect keep) {
+  const int stride = out.stride();
+  auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
+  auto* dist = out.distance_padded.ptr<float>(0);
+  auto* pred = out.predecessor_padded.ptr<int>(0);
+  const auto clear = [&](cv::Rect r) {
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      const int i = (y + 1) * stride + r.x + 1;
+      std::fill_n(pts + i, r.width, cv::Vec3f(0, 0, 0));
+      std::fill_n(dist + i, r.width, -1.0f);
+      std::fill_n(pred + i, r.width, -1);
+      std::fill_n(out.islands.ptr<std::uint8_t>(y) + r.x, r.width, std::uint8_t{0});
+    }
+  };
+  // The rows of `area` above and below `keep`, and beside it on its rows.
+  keep &= area;
+  if (keep.empty()) {
+    clear(area);
+    return;
+  }
+  clear(cv::Rect(area.x, area.y, area.width, keep.y - area.y));
+  clear(cv::Rect(area.x, keep.y + keep.height, area.width, area.y + area.height - keep.y - keep.height));
+  clear(cv::Rect(area.x, keep.y, keep.x - area.x, keep.height));
+  clear(cv::Rect(keep.x + keep.width, keep.y, area.x + area.width - keep.x - keep.width, keep.height));
+}
+
 void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Rect mask_box,
                              cv::Point2f centroid, const CameraIntrinsics& camera, GeodesicMap& out) {
   out.source = {-1, -1};
@@ -56,6 +91,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
     out.predecessor_padded.release();
     out.points_padded.release();
     out.islands.release();
+    written_ = {};
     return;
   }
   const int step = workingStep(depth.cols, params_.geodesic.working_width);
@@ -69,18 +105,17 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   out.predecessor_padded.create(h + 2, stride);
   out.points_padded.create(h + 2, stride);
   out.islands.create(h, w);
-  fillMat(out.predecessor_padded, -1);
-  // Distances and points: the one-cell border here, every inner cell in the
-  // back-projection below (one write per cell instead of a fill and a write).
-  for (const int row : {0, h + 1}) {
-    std::fill_n(out.distance_padded.ptr<float>(row), stride, -1.0f);
-    std::fill_n(out.points_padded.ptr<cv::Vec3f>(row), stride, cv::Vec3f(0, 0, 0));
+  // Buffers this mapper wrote last frame are off the body outside the cells
+  // it wrote then: only those are cleared (below), not the whole grids
+  // (about 400 KB a frame at 160 x 120). Other buffers are cleared whole,
+  // their one-cell border included (which nothing writes after).
+  const bool reused = written_.wrote(out);
+  if (!reused) {
+    fillMat(out.distance_padded, -1.0f);
+    fillMat(out.predecessor_padded, -1);
+    fillMat(out.points_padded, cv::Vec3f(0, 0, 0));
+    fillMat(out.islands, std::uint8_t{0});
   }
-  for (int row = 1; row <= h; ++row)
-    for (const int col : {0, stride - 1}) {
-      out.distance_padded(row, col) = -1.0f;
-      out.points_padded(row, col) = cv::Vec3f(0, 0, 0);
-    }
 
   // The 4-neighbourhood first: with 4 neighbours only those are read.
   offsets_ = {-1, 1, -stride, stride, -stride - 1, -stride + 1, stride - 1, stride + 1};
@@ -88,6 +123,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   // Back-project the body once; the edges read these points.
   auto* pts = out.points_padded.ptr<cv::Vec3f>(0);
   auto* dist = out.distance_padded.ptr<float>(0);
+  auto* pred = out.predecessor_padded.ptr<int>(0);
   const float cu = centroid.x / static_cast<float>(step), cv_ = centroid.y / static_cast<float>(step);
   float best = std::numeric_limits<float>::max();
   int source = -1;
@@ -98,19 +134,16 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   const int x0 = box.empty() ? 0 : firstCell(box.x), x1 = box.empty() ? 0 : std::min(w, firstCell(box.x + box.width));
   const int y0 = box.empty() ? 0 : firstCell(box.y), y1 = box.empty() ? 0 : std::min(h, firstCell(box.y + box.height));
   cells_ = cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
-  const auto offBody = [&](int y, int from, int to) {
-    if (from >= to) return;
-    const int i = (y + 1) * stride + from + 1;
-    std::fill(pts + i, pts + i + (to - from), cv::Vec3f(0, 0, 0));
-    std::fill(dist + i, dist + i + (to - from), -1.0f);
-  };
-  for (int y = 0; y < h; ++y) {
-    if (y < y0 || y >= y1) {
-      offBody(y, 0, w);
-      continue;
-    }
-    offBody(y, 0, x0);
-    offBody(y, x1, w);
+  if (reused) clearCells(out, written_.cells, cells_);
+  // Every cell of cells_ is written below (distance, point, island) or by
+  // the Dijkstra (predecessor, from -1), and nothing outside it.
+  written_.distance = out.distance_padded;
+  written_.predecessor = out.predecessor_padded;
+  written_.points = out.points_padded;
+  written_.islands = out.islands;
+  written_.cells = cells_;
+  for (int y = y0; y < y1; ++y) {
+    std::fill(pred + (y + 1) * stride + x0 + 1, pred + (y + 1) * stride + x1 + 1, -1);
     const auto* d = depth.ptr<std::uint16_t>(y * step);
     const auto* m = user_mask.ptr<std::uint8_t>(y * step);
     const float ry = rays_.ry(y);
@@ -143,8 +176,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   }
   // Body pixels the source cannot reach over gated edges are islands; the
   // reached ones are counted on the way (bridging below counts again).
-  // Outside the box nothing is on the body.
-  fillMat(out.islands, std::uint8_t{0});
+  // Outside the box nothing is on the body (and the islands are zero).
   for (int y = y0; y < y1; ++y) {
     auto* island = out.islands.ptr<std::uint8_t>(y);
     float* row = dist + (y + 1) * stride + 1;

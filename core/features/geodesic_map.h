@@ -105,6 +105,32 @@ class GeodesicMapper {
   std::vector<int> queued_in_;  // per node: the bucket holding its unexpanded entry, -1 = none
   std::vector<int> seeds_;
   cv::Rect cells_;  // this frame's cells inside the mask's box: only they can be on the body
+
+  // The output grids as this mapper last wrote them: the buffers (held, so a
+  // buffer at the same address is that one, not a new one malloc put there)
+  // and the cells outside of which they hold the off-body values (distance
+  // -1, predecessor -1, point 0, island 0). A copy of the mapper did not
+  // write them, so a copy forgets. Like every output buffer they belong to
+  // the mapper until the next process(): nobody else writes into them.
+  struct Written {
+    cv::Mat distance, predecessor, points, islands;
+    cv::Rect cells;
+    Written() = default;
+    Written(const Written&) {}
+    Written& operator=(const Written&) {
+      distance.release();
+      predecessor.release();
+      points.release();
+      islands.release();
+      cells = {};
+      return *this;
+    }
+    bool wrote(const GeodesicMap& map) const;
+  };
+  // Sets the cells of `area` but those of `keep` (working grid) off the body
+  // in every output grid.
+  static void clearCells(GeodesicMap& out, cv::Rect area, cv::Rect keep);
+  Written written_;
   std::vector<int> component_;
   std::vector<int> island_;
 };
