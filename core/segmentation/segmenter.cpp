@@ -27,7 +27,15 @@ constexpr double kSplitPieceDepth = 0.3;
 // x86, so the count of trailing zero bits / 8 says where, without a byte
 // loop whose exit mispredicts at every run end.)
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the byte scans read words little-endian");
+// Sixteen at a time first (one compare and one mask of their sign bits),
+// then eight: runs of one label are a body's width long.
 inline int nextNonZero(const std::uint8_t* labels, int u, int end) {
+#if CV_SIMD128
+  for (; u + 16 <= end; u += 16) {
+    const int zero = cv::v_signmask(cv::v_load(labels + u) == cv::v_setzero_u8());  // bit k: byte k is 0
+    if (zero != 0xFFFF) return u + __builtin_ctz(static_cast<unsigned>(~zero));
+  }
+#endif
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
     std::memcpy(&eight, labels + u, sizeof eight);
@@ -51,6 +59,13 @@ inline int lastNonZero(const std::uint8_t* row, int begin, int end) {
 
 // The first u in [u, end) whose value is not `value`, end if none.
 inline int runEnd(const std::uint8_t* row, int u, int end, std::uint8_t value) {
+#if CV_SIMD128
+  const cv::v_uint8x16 vvalue = cv::v_setall_u8(value);
+  for (; u + 16 <= end; u += 16) {
+    const int equal = cv::v_signmask(cv::v_load(row + u) == vvalue);  // bit k: byte k is `value`
+    if (equal != 0xFFFF) return u + __builtin_ctz(static_cast<unsigned>(~equal));
+  }
+#endif
   const std::uint64_t same = 0x0101010101010101ull * value;
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
@@ -291,9 +306,16 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
 
 namespace {
 
+// The filters below take their window size as a template argument K too:
+// K = 0 reads it from the argument, a K > 0 (the defaults' 3) is the same
+// code with the window's loop unrolled (its counter and branch were most of
+// the instructions).
+
 // out[u] = the minimum of r[u], ..., r[u + k - 1] for u in [x0, x1); 16 at a
 // time when there are 16 (out never aliases r).
-inline void windowMinima(const std::uint8_t* r, int k, int x0, int x1, std::uint8_t* out) {
+template <int K>
+inline void windowMinima(const std::uint8_t* r, int k_any, int x0, int x1, std::uint8_t* out) {
+  const int k = K > 0 ? K : k_any;
   int u = x0;
 #if CV_SIMD128
   if (x1 - x0 >= 16) {
@@ -313,7 +335,9 @@ inline void windowMinima(const std::uint8_t* r, int k, int x0, int x1, std::uint
 }
 
 // out[u] = the minimum of rows[0][u], ..., rows[n - 1][u] for u in [x0, x1).
-inline void rowMinima(const std::array<const std::uint8_t*, 16>& rows, int n, int x0, int x1, std::uint8_t* out) {
+template <int K>
+inline void rowMinima(const std::array<const std::uint8_t*, 16>& rows, int n_any, int x0, int x1, std::uint8_t* out) {
+  const int n = K > 0 ? K : n_any;
   int u = x0;
 #if CV_SIMD128
   if (x1 - x0 >= 16) {
@@ -337,8 +361,10 @@ inline void rowMinima(const std::array<const std::uint8_t*, 16>& rows, int n, in
 // exactly when most of the window is, so it is a count, separable and
 // vectorisable, instead of a sort per pixel. `col` has room for w + 2 (k / 2)
 // counts and points at the first column's.
-inline void binaryMedianRow(const std::array<const std::uint8_t*, 16>& rows, int k, int w, std::uint8_t* col,
+template <int K>
+inline void binaryMedianRow(const std::array<const std::uint8_t*, 16>& rows, int k_any, int w, std::uint8_t* col,
                             std::uint8_t* out) {
+  const int k = K > 0 ? K : k_any;
   const int a = k / 2;
   const int majority = k * k / 2;  // 255 when more than this many are 255
   const int simd_end = w >= 16 ? w : 0;  // 16 at a time when there are 16 (outputs never alias inputs)
@@ -419,11 +445,18 @@ void Segmenter::erodeAndMedian(cv::Mat1b& fg, cv::Rect roi) {
       for (; next_minima < end_row; ++next_minima) {
         const auto* in = fg.ptr<std::uint8_t>(next_minima);
         std::copy(in + c0, in + c1, row_.data() + ke + c0);
-        windowMinima(r, ke, x0, x1, ring_.ptr<std::uint8_t>(next_minima % kRing));
+        std::uint8_t* minima = ring_.ptr<std::uint8_t>(next_minima % kRing);
+        if (ke == 3)
+          windowMinima<3>(r, ke, x0, x1, minima);
+        else
+          windowMinima<0>(r, ke, x0, x1, minima);
       }
       int n = 0;
       for (int yy = first_row; yy < end_row; ++yy) rows[static_cast<std::size_t>(n++)] = ring_.ptr<std::uint8_t>(yy % kRing);
-      rowMinima(rows, n, x0, x1, eroded);
+      if (n == 3)  // (fewer at the frame's top and bottom)
+        rowMinima<3>(rows, n, x0, x1, eroded);
+      else
+        rowMinima<0>(rows, n, x0, x1, eroded);
     }
     std::uint8_t* out = fg.ptr<std::uint8_t>(roi.y + v) + x0;
     if (km == 1) {
@@ -434,7 +467,10 @@ void Segmenter::erodeAndMedian(cv::Mat1b& fg, cv::Rect roi) {
     for (int dy = -am; dy <= am; ++dy)
       rows[static_cast<std::size_t>(dy + am)] =
           ring_.ptr<std::uint8_t>(kRing + std::clamp(v + dy, 0, roi.height - 1) % kRing) + x0;
-    binaryMedianRow(rows, km, roi.width, column_counts_.data() + am, out);
+    if (km == 3)
+      binaryMedianRow<3>(rows, km, roi.width, column_counts_.data() + am, out);
+    else
+      binaryMedianRow<0>(rows, km, roi.width, column_counts_.data() + am, out);
   }
 }
 
