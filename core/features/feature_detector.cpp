@@ -125,10 +125,14 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   // Bands and patch labels on a grid with a one-cell border off the body
   // (band -1), so the flood below needs no bounds checks.
   const int ps = rw + 2;
-  bands_.create(rh + 2, ps);  // the border here, the inside row by row below
+  // One more row than the border (-1, never a patch): the flood reads its
+  // neighbours four cells at a time, one past the last cell's.
+  bands_.create(rh + 3, ps);  // the border here, the inside row by row below
   std::fill_n(bands_.ptr<int>(0), ps, -1);
-  std::fill_n(bands_.ptr<int>(rh + 1), ps, -1);
-  labels_.assign(static_cast<std::size_t>(ps) * static_cast<std::size_t>(rh + 2), -1);
+  std::fill_n(bands_.ptr<int>(rh + 1), 2 * ps, -1);
+  const std::size_t cells = static_cast<std::size_t>(ps) * static_cast<std::size_t>(rh + 3);
+  labels_.assign(cells, -1);
+  if (stack_.size() < cells) stack_.resize(cells);  // a cell is pushed once: room for all
   // The smoothed distances on the same padded grid, so the flood reads them
   // by cell index (no division back to x and y per cell).
   smoothed_padded_.create(rh + 2, ps);
@@ -161,6 +165,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   const int* bands = bands_.ptr<int>(0);
   const float* smooth = smoothed_padded_.ptr<float>(0);
   const int neighbours[8] = {-ps - 1, -ps, -ps + 1, -1, 1, ps - 1, ps, ps + 1};
+  int* stack = stack_.data();
   for (int y = 0; y < rh; ++y) {
     for (int x = 0; x < rw; ++x) {
       const int start = (y + 1) * ps + x + 1;
@@ -169,22 +174,49 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
       const int label = out.patch_count++;
       bool higher_neighbour = false;
       Tip tip{-1.0f, {x, y}};
-      stack_.clear();
-      stack_.push_back(start);
+      int top = 0;
+      stack[top++] = start;
       labels[start] = label;
-      while (!stack_.empty()) {
-        const int i = stack_.back();
-        stack_.pop_back();
+#if CV_SIMD128
+      const cv::v_int32x4 vband = cv::v_setall_s32(band), unlabelled = cv::v_setzero_s32();
+#endif
+      while (top > 0) {
+        const int i = stack[--top];
         const float here = smooth[i];  // (the border's values are never read: band -1)
         if (here > tip.distance) tip = {here, {i % ps - 1, i / ps - 1}};
+#if CV_SIMD128
+        // The eight neighbours without a branch each (whether one joins is
+        // a coin toss): the rows above and below and the row itself, four
+        // cells from i - 1 on; bit k of `joins` is neighbours[k]. They are
+        // pushed in that order, as the scalar loop below pushes them.
+        const auto row = [&](int from, cv::v_int32x4& higher) {
+          const cv::v_int32x4 b = cv::v_load(bands + from), l = cv::v_load(labels + from);
+          higher = b > vband;
+          return cv::v_signmask((b == vband) & (l < unlabelled));
+        };
+        cv::v_int32x4 higher_up, higher_here, higher_down;
+        const int up = row(i - ps - 1, higher_up), here_row = row(i - 1, higher_here), down = row(i + ps - 1, higher_down);
+        const int higher = (cv::v_signmask(higher_up) & 7) | (cv::v_signmask(higher_here) & 5) |
+                           (cv::v_signmask(higher_down) & 7);
+        higher_neighbour |= higher != 0;
+        // (i itself, lane 1 of its row, is labelled: never a join)
+        int joins = (up & 7) | ((here_row & 1) << 3) | ((here_row & 4) << 2) | ((down & 7) << 5);
+        while (joins != 0) {
+          const int j = i + neighbours[__builtin_ctz(static_cast<unsigned>(joins))];
+          joins &= joins - 1;
+          labels[j] = label;
+          stack[top++] = j;
+        }
+#else
         for (const int off : neighbours) {
           const int j = i + off;
           if (bands[j] > band) higher_neighbour = true;
           if (bands[j] == band && labels[j] < 0) {
             labels[j] = label;
-            stack_.push_back(j);
+            stack[top++] = j;
           }
         }
+#endif
       }
       if (!higher_neighbour) tips_.push_back(tip);
     }
