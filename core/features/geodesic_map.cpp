@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -142,6 +143,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   written_.points = out.points_padded;
   written_.islands = out.islands;
   written_.cells = cells_;
+  int body_pixels = 0;
   for (int y = y0; y < y1; ++y) {
     std::fill(pred + (y + 1) * stride + x0 + 1, pred + (y + 1) * stride + x1 + 1, -1);
     const auto* d = depth.ptr<std::uint16_t>(y * step);
@@ -158,7 +160,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
       const float z = d[u] * 0.001f;
       pts[i] = {rays_.rx(x) * z, ry * z, z};
       dist[i] = std::numeric_limits<float>::infinity();  // on the body, not reached yet
-      ++out.body_pixels;
+      ++body_pixels;
       const float du = static_cast<float>(x) - cu, dv = static_cast<float>(y) - cv_;
       const float d2 = du * du + dv * dv;
       if (d2 < best) {
@@ -167,6 +169,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
       }
     }
   }
+  out.body_pixels = body_pixels;
   seeds_.clear();
   if (source >= 0) {
     out.source = out.pixelOf(source);
@@ -177,23 +180,52 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   // Body pixels the source cannot reach over gated edges are islands; the
   // reached ones are counted on the way (bridging below counts again).
   // Outside the box nothing is on the body (and the islands are zero).
+  // The counts and the maximum in locals: through `out` every island byte
+  // written might alias them, so each cell would store and load them again.
+  int island_pixels = 0, reached_pixels = 0;
+  float max_distance = 0;
   for (int y = y0; y < y1; ++y) {
     auto* island = out.islands.ptr<std::uint8_t>(y);
-    float* row = dist + (y + 1) * stride + 1;
-    for (int x = x0; x < x1; ++x) {
+    const float* row = dist + (y + 1) * stride + 1;
+    int x = x0;
+#if CV_SIMD128
+    // Four cells at a time: the counts are integers and the maximum of the
+    // same values is the same float in any order (they are >= 0, 0 is the
+    // start: a cell not reached adds 0).
+    const cv::v_float32x4 zero = cv::v_setzero_f32(), inf = cv::v_setall_f32(std::numeric_limits<float>::infinity());
+    cv::v_float32x4 vmax = zero;
+    cv::v_int32x4 unreached_count = cv::v_setzero_s32(), reached_count = cv::v_setzero_s32();
+    for (; x + 4 <= x1; x += 4) {
+      const cv::v_float32x4 v = cv::v_load(row + x);
+      const cv::v_int32x4 unreached = cv::v_reinterpret_as_s32(v == inf);  // -1 or 0 per lane
+      const cv::v_float32x4 reached = (v >= zero) & (v != inf);
+      unreached_count -= unreached;
+      reached_count -= cv::v_reinterpret_as_s32(reached);
+      vmax = cv::v_max(vmax, cv::v_select(reached, v, zero));
+      const cv::v_int16x8 halves = cv::v_pack(unreached, unreached);  // -1 -> 255 as bytes
+      const unsigned four = cv::v_reinterpret_as_u32(cv::v_pack(halves, halves)).get0();
+      std::memcpy(island + x, &four, sizeof four);
+    }
+    island_pixels += cv::v_reduce_sum(unreached_count);
+    reached_pixels += cv::v_reduce_sum(reached_count);
+    max_distance = std::max(max_distance, cv::v_reduce_max(vmax));
+#endif
+    for (; x < x1; ++x) {
       const bool unreached = std::isinf(row[x]);
+      const bool reached = row[x] >= 0 && !unreached;
       island[x] = unreached ? 255 : 0;
-      out.island_pixels += unreached;
-      if (row[x] >= 0 && !unreached) {
-        ++out.reached_pixels;
-        out.max_distance = std::max(out.max_distance, row[x]);
-      }
+      island_pixels += unreached;
+      reached_pixels += reached;
+      max_distance = reached ? std::max(max_distance, row[x]) : max_distance;
     }
   }
-  if (out.island_pixels == 0) return;
+  out.island_pixels = island_pixels;
+  out.reached_pixels = reached_pixels;
+  out.max_distance = max_distance;
+  if (island_pixels == 0) return;
   if (params_.geodesic.bridge_islands) bridgeIslands(out);
-  out.reached_pixels = 0;
-  out.max_distance = 0;
+  reached_pixels = 0;
+  max_distance = 0;
 
   // Still unreached: no distance ("none", -1).
   for (int y = y0; y < y1; ++y) {
@@ -203,11 +235,13 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
       if (std::isinf(row[x])) {
         row[x] = -1;
       } else {
-        ++out.reached_pixels;
-        out.max_distance = std::max(out.max_distance, row[x]);
+        ++reached_pixels;
+        max_distance = std::max(max_distance, row[x]);
       }
     }
   }
+  out.reached_pixels = reached_pixels;
+  out.max_distance = max_distance;
 }
 
 void GeodesicMapper::run(GeodesicMap& out) {
