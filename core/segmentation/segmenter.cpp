@@ -211,7 +211,6 @@ void Segmenter::setParams(const Params& params) {
 void Segmenter::reset() {
   background_.reset();
   previous_map_.release();
-  previous_dirty_ = {};
   next_id_ = 1;
   previous_user_id_ = 0;
 }
@@ -227,8 +226,8 @@ SegmenterState Segmenter::saveState() const {
 
 void Segmenter::restoreState(const SegmenterState& state) {
   background_.restoreState(state.background);
-  state.user_map.copyTo(previous_map_);
-  previous_dirty_ = cv::Rect(0, 0, previous_map_.cols, previous_map_.rows);  // anything may be set
+  // A buffer of its own: previous_map_ may be the caller's output.
+  previous_map_ = state.user_map.clone();
   next_id_ = state.next_id;
   previous_user_id_ = state.user_id;
 }
@@ -821,18 +820,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   written_mask_.buffer = out.user_mask;
   written_map_.area = written_mask_.area = n > 0 ? area : cv::Rect();
   if (out.user_id != 0) out.user_box = written_mask_.area;
-  // The map is zero outside `area`: copy that, clear the rest of what the
-  // last copy wrote (the same as copying the whole map, 300 KB less traffic).
-  if (previous_map_.size() != depth.size()) {
-    previous_map_.create(h, w);
-    previous_dirty_ = frame_rect;
-  }
-  clearRect(previous_map_, previous_dirty_);
-  if (!area.empty()) {
-    cv::Mat1b into = previous_map_(area);
-    out.user_map(area).copyTo(into);
-  }
-  previous_dirty_ = area;
+  // Next frame's ids start from this map: the output's buffer itself, not a
+  // copy. The users pass reads it before this segmenter writes a map again
+  // (into it, when the caller passes the same output), and nobody else
+  // writes into an output buffer.
+  previous_map_ = out.user_map;
   previous_user_id_ = out.user_id;
   if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
 }

@@ -124,8 +124,7 @@ class Segmenter {
   ContourFiller filler_;
   cv::Mat1b labels_;       // candidate index + 1 per filled contour
   cv::Rect labels_dirty_;  // where labels_ may be non-zero
-  cv::Mat1b previous_map_;
-  cv::Rect previous_dirty_;  // where previous_map_ may be non-zero
+  cv::Mat1b previous_map_;  // the last frame's user map: the buffer of out.user_map it wrote
   Written written_map_, written_mask_;  // out.user_map and out.user_mask: 600 KB a frame less to clear
   cv::Mat kernel_;
   int next_id_ = 1;
