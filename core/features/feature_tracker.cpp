@@ -140,7 +140,11 @@ void FeatureTracker::process(const FeatureSet& features, const CameraIntrinsics&
     tracks.push_back(t);
   }
   for (Track& t : tracks) updateTemporal(t, camera);
-  std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
+  // By id: new tracks come last with the next ids and erase_if keeps the
+  // order, so the tracks are sorted already but after a restored state; a
+  // sort of sorted 1.4 KB Tracks still moves some of them.
+  const auto by_id = [](const Track& a, const Track& b) { return a.id < b.id; };
+  if (!std::is_sorted(tracks.begin(), tracks.end(), by_id)) std::sort(tracks.begin(), tracks.end(), by_id);
   out = tracks;
 }
 
