@@ -161,6 +161,30 @@ inline void countReadings(const std::uint16_t* d, int u, int stop, int& count, l
   }
 }
 
+// Pixels [u, stop) of a run of one user: map = id and (when given) mask =
+// 255 where the depth has a reading, else 0. Sixteen at a time, the last
+// sixteen overlapping the ones before (the same values again), as one
+// compare per pixel that GCC cut into short vectors and scalar ends.
+inline void writeRun(const std::uint16_t* d, int u, int stop, std::uint8_t id, std::uint8_t* map, std::uint8_t* mask) {
+  int k = u;
+#if CV_SIMD128
+  if (stop - u >= 16) {
+    const cv::v_uint16x8 zero = cv::v_setzero_u16();
+    const cv::v_uint8x16 vid = cv::v_setall_u8(id);
+    for (; k < stop; k += 16) {
+      k = std::min(k, stop - 16);
+      const cv::v_uint8x16 has = ~cv::v_pack(cv::v_load(d + k) == zero, cv::v_load(d + k + 8) == zero);
+      cv::v_store(map + k, has & vid);
+      if (mask) cv::v_store(mask + k, has);
+    }
+  }
+#endif
+  for (; k < stop; ++k) {
+    map[k] = d[k] != 0 ? id : std::uint8_t{0};
+    if (mask) mask[k] = d[k] != 0 ? 255 : 0;
+  }
+}
+
 // Zeroes `rect` of `m` (a view: no allocation).
 void clearRect(cv::Mat1b& m, cv::Rect rect) {
   rect &= cv::Rect(0, 0, m.cols, m.rows);
@@ -798,9 +822,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
       const int stop = runEnd(l, u, end, l[u]);
       const auto id = static_cast<std::uint8_t>(id_of_label_[l[u]]);
       if (id != 0) {
-        for (int k = u; k < stop; ++k) map[k] = d[k] != 0 ? id : std::uint8_t{0};
+        if (id == tracked_id)
+          writeRun(d, u, stop, id, map, mask);
+        else
+          writeRun(d, u, stop, id, map, nullptr);
         if (id == tracked_id) {
-          for (int k = u; k < stop; ++k) mask[k] = d[k] != 0 ? 255 : 0;
           // Room for every pixel of the run (within the reserve), written
           // through a pointer, then cut to the readings: no capacity check
           // per point and no counting pass.
