@@ -278,6 +278,8 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
     int u = 0;
     int first = -1, last = -1;  // the first and last 16-pixel blocks with foreground
 #if CV_SIMD128
+    int read_first = -1, read_last = -1;  // the first and last 32-pixel blocks that read the background
+    constexpr int kAhead = 4;
     // 16 pixels at a time: GCC does not vectorise the scalar loop below for
     // the baseline x86-64 target (no unsigned 16-bit compare in SSE2).
     // Written as its negation, "no reading, or a background reading within
@@ -311,8 +313,18 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
       }
       block16(u);
       block16(u + 16);
+      if (read_first < 0) read_first = u;
+      read_last = u;
     }
     for (; u + 16 <= depth.cols; u += 16) block16(u);
+    // The background lines this row read, kAhead rows down, asked for now:
+    // a body's readings lie about where they lay a few rows up, and the
+    // background is cold (the frame's decode evicted it), so its loads
+    // stalled the pass. (A hint only: the values are the same.)
+    if (read_first >= 0 && v + kAhead < depth.rows) {
+      const auto* ahead = background.ptr<std::uint16_t>(v + kAhead);
+      for (int at = read_first; at <= read_last; at += 32) __builtin_prefetch(ahead + at);
+    }
 #endif
     const int tail = u;
     for (; u < depth.cols; ++u) {
