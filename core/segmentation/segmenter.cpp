@@ -27,7 +27,15 @@ constexpr double kSplitPieceDepth = 0.3;
 // x86, so the count of trailing zero bits / 8 says where, without a byte
 // loop whose exit mispredicts at every run end.)
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the byte scans read words little-endian");
+// Sixteen at a time first (one compare and one mask of their sign bits),
+// then eight: runs of one label are a body's width long.
 inline int nextNonZero(const std::uint8_t* labels, int u, int end) {
+#if CV_SIMD128
+  for (; u + 16 <= end; u += 16) {
+    const int zero = cv::v_signmask(cv::v_load(labels + u) == cv::v_setzero_u8());  // bit k: byte k is 0
+    if (zero != 0xFFFF) return u + __builtin_ctz(static_cast<unsigned>(~zero));
+  }
+#endif
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
     std::memcpy(&eight, labels + u, sizeof eight);
@@ -51,6 +59,13 @@ inline int lastNonZero(const std::uint8_t* row, int begin, int end) {
 
 // The first u in [u, end) whose value is not `value`, end if none.
 inline int runEnd(const std::uint8_t* row, int u, int end, std::uint8_t value) {
+#if CV_SIMD128
+  const cv::v_uint8x16 vvalue = cv::v_setall_u8(value);
+  for (; u + 16 <= end; u += 16) {
+    const int equal = cv::v_signmask(cv::v_load(row + u) == vvalue);  // bit k: byte k is `value`
+    if (equal != 0xFFFF) return u + __builtin_ctz(static_cast<unsigned>(~equal));
+  }
+#endif
   const std::uint64_t same = 0x0101010101010101ull * value;
   for (; u + 8 <= end; u += 8) {
     std::uint64_t eight;
@@ -146,6 +161,30 @@ inline void countReadings(const std::uint16_t* d, int u, int stop, int& count, l
   }
 }
 
+// Pixels [u, stop) of a run of one user: map = id and (when given) mask =
+// 255 where the depth has a reading, else 0. Sixteen at a time, the last
+// sixteen overlapping the ones before (the same values again), as one
+// compare per pixel that GCC cut into short vectors and scalar ends.
+inline void writeRun(const std::uint16_t* d, int u, int stop, std::uint8_t id, std::uint8_t* map, std::uint8_t* mask) {
+  int k = u;
+#if CV_SIMD128
+  if (stop - u >= 16) {
+    const cv::v_uint16x8 zero = cv::v_setzero_u16();
+    const cv::v_uint8x16 vid = cv::v_setall_u8(id);
+    for (; k < stop; k += 16) {
+      k = std::min(k, stop - 16);
+      const cv::v_uint8x16 has = ~cv::v_pack(cv::v_load(d + k) == zero, cv::v_load(d + k + 8) == zero);
+      cv::v_store(map + k, has & vid);
+      if (mask) cv::v_store(mask + k, has);
+    }
+  }
+#endif
+  for (; k < stop; ++k) {
+    map[k] = d[k] != 0 ? id : std::uint8_t{0};
+    if (mask) mask[k] = d[k] != 0 ? 255 : 0;
+  }
+}
+
 // Zeroes `rect` of `m` (a view: no allocation).
 void clearRect(cv::Mat1b& m, cv::Rect rect) {
   rect &= cv::Rect(0, 0, m.cols, m.rows);
@@ -196,7 +235,6 @@ void Segmenter::setParams(const Params& params) {
 void Segmenter::reset() {
   background_.reset();
   previous_map_.release();
-  previous_dirty_ = {};
   next_id_ = 1;
   previous_user_id_ = 0;
 }
@@ -212,8 +250,8 @@ SegmenterState Segmenter::saveState() const {
 
 void Segmenter::restoreState(const SegmenterState& state) {
   background_.restoreState(state.background);
-  state.user_map.copyTo(previous_map_);
-  previous_dirty_ = cv::Rect(0, 0, previous_map_.cols, previous_map_.rows);  // anything may be set
+  // A buffer of its own: previous_map_ may be the caller's output.
+  previous_map_ = state.user_map.clone();
   next_id_ = state.next_id;
   previous_user_id_ = state.user_id;
 }
@@ -240,6 +278,8 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
     int u = 0;
     int first = -1, last = -1;  // the first and last 16-pixel blocks with foreground
 #if CV_SIMD128
+    int read_first = -1, read_last = -1;  // the first and last 32-pixel blocks that read the background
+    constexpr int kAhead = 4;
     // 16 pixels at a time: GCC does not vectorise the scalar loop below for
     // the baseline x86-64 target (no unsigned 16-bit compare in SSE2).
     // Written as its negation, "no reading, or a background reading within
@@ -273,8 +313,18 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
       }
       block16(u);
       block16(u + 16);
+      if (read_first < 0) read_first = u;
+      read_last = u;
     }
     for (; u + 16 <= depth.cols; u += 16) block16(u);
+    // The background lines this row read, kAhead rows down, asked for now:
+    // a body's readings lie about where they lay a few rows up, and the
+    // background is cold (the frame's decode evicted it), so its loads
+    // stalled the pass. (A hint only: the values are the same.)
+    if (read_first >= 0 && v + kAhead < depth.rows) {
+      const auto* ahead = background.ptr<std::uint16_t>(v + kAhead);
+      for (int at = read_first; at <= read_last; at += 32) __builtin_prefetch(ahead + at);
+    }
 #endif
     const int tail = u;
     for (; u < depth.cols; ++u) {
@@ -291,9 +341,16 @@ cv::Rect Segmenter::thresholdAgainstBackground(const cv::Mat1w& depth, const cv:
 
 namespace {
 
+// The filters below take their window size as a template argument K too:
+// K = 0 reads it from the argument, a K > 0 (the defaults' 3) is the same
+// code with the window's loop unrolled (its counter and branch were most of
+// the instructions).
+
 // out[u] = the minimum of r[u], ..., r[u + k - 1] for u in [x0, x1); 16 at a
 // time when there are 16 (out never aliases r).
-inline void windowMinima(const std::uint8_t* r, int k, int x0, int x1, std::uint8_t* out) {
+template <int K>
+inline void windowMinima(const std::uint8_t* r, int k_any, int x0, int x1, std::uint8_t* out) {
+  const int k = K > 0 ? K : k_any;
   int u = x0;
 #if CV_SIMD128
   if (x1 - x0 >= 16) {
@@ -313,7 +370,9 @@ inline void windowMinima(const std::uint8_t* r, int k, int x0, int x1, std::uint
 }
 
 // out[u] = the minimum of rows[0][u], ..., rows[n - 1][u] for u in [x0, x1).
-inline void rowMinima(const std::array<const std::uint8_t*, 16>& rows, int n, int x0, int x1, std::uint8_t* out) {
+template <int K>
+inline void rowMinima(const std::array<const std::uint8_t*, 16>& rows, int n_any, int x0, int x1, std::uint8_t* out) {
+  const int n = K > 0 ? K : n_any;
   int u = x0;
 #if CV_SIMD128
   if (x1 - x0 >= 16) {
@@ -337,8 +396,10 @@ inline void rowMinima(const std::array<const std::uint8_t*, 16>& rows, int n, in
 // exactly when most of the window is, so it is a count, separable and
 // vectorisable, instead of a sort per pixel. `col` has room for w + 2 (k / 2)
 // counts and points at the first column's.
-inline void binaryMedianRow(const std::array<const std::uint8_t*, 16>& rows, int k, int w, std::uint8_t* col,
+template <int K>
+inline void binaryMedianRow(const std::array<const std::uint8_t*, 16>& rows, int k_any, int w, std::uint8_t* col,
                             std::uint8_t* out) {
+  const int k = K > 0 ? K : k_any;
   const int a = k / 2;
   const int majority = k * k / 2;  // 255 when more than this many are 255
   const int simd_end = w >= 16 ? w : 0;  // 16 at a time when there are 16 (outputs never alias inputs)
@@ -419,11 +480,18 @@ void Segmenter::erodeAndMedian(cv::Mat1b& fg, cv::Rect roi) {
       for (; next_minima < end_row; ++next_minima) {
         const auto* in = fg.ptr<std::uint8_t>(next_minima);
         std::copy(in + c0, in + c1, row_.data() + ke + c0);
-        windowMinima(r, ke, x0, x1, ring_.ptr<std::uint8_t>(next_minima % kRing));
+        std::uint8_t* minima = ring_.ptr<std::uint8_t>(next_minima % kRing);
+        if (ke == 3)
+          windowMinima<3>(r, ke, x0, x1, minima);
+        else
+          windowMinima<0>(r, ke, x0, x1, minima);
       }
       int n = 0;
       for (int yy = first_row; yy < end_row; ++yy) rows[static_cast<std::size_t>(n++)] = ring_.ptr<std::uint8_t>(yy % kRing);
-      rowMinima(rows, n, x0, x1, eroded);
+      if (n == 3)  // (fewer at the frame's top and bottom)
+        rowMinima<3>(rows, n, x0, x1, eroded);
+      else
+        rowMinima<0>(rows, n, x0, x1, eroded);
     }
     std::uint8_t* out = fg.ptr<std::uint8_t>(roi.y + v) + x0;
     if (km == 1) {
@@ -434,7 +502,10 @@ void Segmenter::erodeAndMedian(cv::Mat1b& fg, cv::Rect roi) {
     for (int dy = -am; dy <= am; ++dy)
       rows[static_cast<std::size_t>(dy + am)] =
           ring_.ptr<std::uint8_t>(kRing + std::clamp(v + dy, 0, roi.height - 1) % kRing) + x0;
-    binaryMedianRow(rows, km, roi.width, column_counts_.data() + am, out);
+    if (km == 3)
+      binaryMedianRow<3>(rows, km, roi.width, column_counts_.data() + am, out);
+    else
+      binaryMedianRow<0>(rows, km, roi.width, column_counts_.data() + am, out);
   }
 }
 
@@ -763,9 +834,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
       const int stop = runEnd(l, u, end, l[u]);
       const auto id = static_cast<std::uint8_t>(id_of_label_[l[u]]);
       if (id != 0) {
-        for (int k = u; k < stop; ++k) map[k] = d[k] != 0 ? id : std::uint8_t{0};
+        if (id == tracked_id)
+          writeRun(d, u, stop, id, map, mask);
+        else
+          writeRun(d, u, stop, id, map, nullptr);
         if (id == tracked_id) {
-          for (int k = u; k < stop; ++k) mask[k] = d[k] != 0 ? 255 : 0;
           // Room for every pixel of the run (within the reserve), written
           // through a pointer, then cut to the readings: no capacity check
           // per point and no counting pass.
@@ -785,18 +858,11 @@ void Segmenter::process(const cv::Mat1w& depth, const CameraIntrinsics& camera, 
   written_mask_.buffer = out.user_mask;
   written_map_.area = written_mask_.area = n > 0 ? area : cv::Rect();
   if (out.user_id != 0) out.user_box = written_mask_.area;
-  // The map is zero outside `area`: copy that, clear the rest of what the
-  // last copy wrote (the same as copying the whole map, 300 KB less traffic).
-  if (previous_map_.size() != depth.size()) {
-    previous_map_.create(h, w);
-    previous_dirty_ = frame_rect;
-  }
-  clearRect(previous_map_, previous_dirty_);
-  if (!area.empty()) {
-    cv::Mat1b into = previous_map_(area);
-    out.user_map(area).copyTo(into);
-  }
-  previous_dirty_ = area;
+  // Next frame's ids start from this map: the output's buffer itself, not a
+  // copy. The users pass reads it before this segmenter writes a map again
+  // (into it, when the caller passes the same output), and nobody else
+  // writes into an output buffer.
+  previous_map_ = out.user_map;
   previous_user_id_ = out.user_id;
   if (background_.method() == BackgroundMethod::Running) background_.learnRunning(depth, out.user_mask);
 }
