@@ -1,6 +1,8 @@
 // The geodesic distance map on hand-made bodies with known distances.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <initializer_list>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -190,6 +192,48 @@ TEST(Geodesic, AReusedOutputGivesAFreshOnesMap) {
       expectFresh(other);
     }
   }
+}
+
+// Without the real frames too: hand-made bodies in other boxes one after the
+// other (a plus, the plus moved with a block cut off as an island, nobody),
+// through one output, and into outputs this mapper never wrote whose bytes
+// are garbage (a new buffer's are whatever malloc left): every cell off this
+// frame's body and the padding must come out cleared, the same bytes whatever
+// the garbage and the same as the reused output's.
+TEST(Geodesic, AnOutputItDidNotWriteIsClearedOffTheBody) {
+  GeodesicMapper::Params p;
+  p.geodesic.working_width = kW;
+  GeodesicMapper mapper(p);
+  GeodesicMap reused;
+  cv::Mat1w moved(kH, kW, std::uint16_t{0});
+  plus()(cv::Rect(30, 10, 100, 100)).copyTo(moved(cv::Rect(10, 15, 100, 100)));
+  moved(cv::Rect(120, 20, 20, 20)).setTo(2600);  // 0.6 m behind: an island
+  const cv::Mat1w frames[] = {plus(), moved, cv::Mat1w(kH, kW, std::uint16_t{0}), plus(2500), moved};
+  for (const cv::Mat1w& depth : frames) {
+    const cv::Mat1b mask = depth > 0;
+    const cv::Rect box = cv::boundingRect(mask);
+    const cv::Point2f centroid = box.empty() ? cv::Point2f(-1, -1) : cv::Point2f(70, 60);
+    mapper.process(depth, mask, box, centroid, kCamera, reused);
+    for (const int garbage : {0x55, 0xAA}) {
+      SCOPED_TRACE(garbage);
+      GeodesicMap poisoned;
+      poisoned.distance_padded.create(kH + 2, kW + 2);
+      poisoned.predecessor_padded.create(kH + 2, kW + 2);
+      poisoned.points_padded.create(kH + 2, kW + 2);
+      poisoned.islands.create(kH, kW);
+      for (cv::Mat* m : std::initializer_list<cv::Mat*>{&poisoned.distance_padded, &poisoned.predecessor_padded,
+                                                        &poisoned.points_padded, &poisoned.islands})
+        std::memset(m->data, garbage, m->total() * m->elemSize());
+      GeodesicMapper(mapper.params()).process(depth, mask, box, centroid, kCamera, poisoned);
+      EXPECT_EQ(reused.reached_pixels, poisoned.reached_pixels);
+      EXPECT_EQ(reused.island_pixels, poisoned.island_pixels);
+      EXPECT_TRUE(sameBytes(reused.distance_padded, poisoned.distance_padded));
+      EXPECT_TRUE(sameBytes(reused.predecessor_padded, poisoned.predecessor_padded));
+      EXPECT_TRUE(sameBytes(reused.points_padded, poisoned.points_padded));
+      EXPECT_TRUE(sameBytes(reused.islands, poisoned.islands));
+    }
+  }
+  EXPECT_GT(reused.island_pixels, 0);  // the last frame's block
 }
 
 TEST(Geodesic, EmptyInputsGiveAnEmptyMap) {

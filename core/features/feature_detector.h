@@ -80,7 +80,7 @@ class FeatureDetector {
   Params params_;
   cv::Mat1f resized_;
   cv::Mat1f smoothed_;
-  cv::Mat1i bands_;              // padded by one cell (-1)
+  cv::Mat1i bands_;              // padded by one cell (-1), and one row more below (the SIMD neighbour loads)
   cv::Mat1f smoothed_padded_;    // smoothed_ on the same padded grid (border unset)
   std::vector<int> labels_;      // patch per padded cell
   std::vector<int> source_x_;    // the resize's source column per column

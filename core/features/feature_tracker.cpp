@@ -141,8 +141,8 @@ void FeatureTracker::process(const FeatureSet& features, const CameraIntrinsics&
   }
   for (Track& t : tracks) updateTemporal(t, camera);
   // By id: new tracks come last with the next ids and erase_if keeps the
-  // order, so the tracks are sorted already but after a restored state; a
-  // sort of sorted 1.4 KB Tracks still moves some of them.
+  // order, so the tracks are sorted already (the check is for a state whose
+  // ids were set otherwise); a sort of sorted 1.4 KB Tracks still moves some.
   const auto by_id = [](const Track& a, const Track& b) { return a.id < b.id; };
   if (!std::is_sorted(tracks.begin(), tracks.end(), by_id)) std::sort(tracks.begin(), tracks.end(), by_id);
   out = tracks;

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include <opencv2/core/hal/intrin.hpp>
 
-#include "core/util/mat_fill.h"
 
 namespace opensf {
 namespace {
@@ -81,6 +81,19 @@ void GeodesicMapper::clearCells(GeodesicMap& out, cv::Rect area, cv::Rect keep) 
   clear(cv::Rect(keep.x + keep.width, keep.y, area.x + area.width - keep.x - keep.width, keep.height));
 }
 
+void GeodesicMapper::clearBorder(GeodesicMap& out) {
+  const auto frame = [](auto& image, auto value) {
+    using T = std::remove_reference_t<decltype(value)>;
+    const int last = image.rows - 1;
+    std::fill_n(image.template ptr<T>(0), image.cols, value);
+    std::fill_n(image.template ptr<T>(last), image.cols, value);
+    for (int y = 1; y < last; ++y) image.template ptr<T>(y)[0] = image.template ptr<T>(y)[image.cols - 1] = value;
+  };
+  frame(out.distance_padded, -1.0f);
+  frame(out.predecessor_padded, -1);
+  frame(out.points_padded, cv::Vec3f(0, 0, 0));
+}
+
 void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask, cv::Rect mask_box,
                              cv::Point2f centroid, const CameraIntrinsics& camera, GeodesicMap& out) {
   out.source = {-1, -1};
@@ -108,15 +121,11 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   out.islands.create(h, w);
   // Buffers this mapper wrote last frame are off the body outside the cells
   // it wrote then: only those are cleared (below), not the whole grids
-  // (about 400 KB a frame at 160 x 120). Other buffers are cleared whole,
-  // their one-cell border included (which nothing writes after).
+  // (about 400 KB a frame at 160 x 120). Other buffers (a new output each
+  // frame, as the session's) get their one-cell border and every cell but
+  // this frame's cleared: those are written below.
   const bool reused = written_.wrote(out);
-  if (!reused) {
-    fillMat(out.distance_padded, -1.0f);
-    fillMat(out.predecessor_padded, -1);
-    fillMat(out.points_padded, cv::Vec3f(0, 0, 0));
-    fillMat(out.islands, std::uint8_t{0});
-  }
+  if (!reused) clearBorder(out);
 
   // The 4-neighbourhood first: with 4 neighbours only those are read.
   offsets_ = {-1, 1, -stride, stride, -stride - 1, -stride + 1, stride - 1, stride + 1};
@@ -135,7 +144,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   const int x0 = box.empty() ? 0 : firstCell(box.x), x1 = box.empty() ? 0 : std::min(w, firstCell(box.x + box.width));
   const int y0 = box.empty() ? 0 : firstCell(box.y), y1 = box.empty() ? 0 : std::min(h, firstCell(box.y + box.height));
   cells_ = cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
-  if (reused) clearCells(out, written_.cells, cells_);
+  clearCells(out, reused ? written_.cells : cv::Rect(0, 0, w, h), cells_);
   // Every cell of cells_ is written below (distance, point, island) or by
   // the Dijkstra (predecessor, from -1), and nothing outside it.
   written_.distance = out.distance_padded;

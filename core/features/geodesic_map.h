@@ -130,6 +130,8 @@ class GeodesicMapper {
   // Sets the cells of `area` but those of `keep` (working grid) off the body
   // in every output grid.
   static void clearCells(GeodesicMap& out, cv::Rect area, cv::Rect keep);
+  // Sets the padded grids' one-cell border off the body.
+  static void clearBorder(GeodesicMap& out);
   Written written_;
   std::vector<int> component_;
   std::vector<int> island_;

@@ -360,6 +360,11 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   PoseVector pose = state_.pose;
   const int rounds = first ? std::max(params_.fitting.ccd_max_iter, kFirstFrameRounds) : params_.fitting.ccd_max_iter;
   minimise(in, pose, rounds, out);
+  if (yaw_dof_ >= 0) {  // turned side-on since it last faced the camera: it may have turned round
+    const double turned = std::abs(pose[yaw_dof_]);
+    if (turned >= kTurnedRoundYaw) state_.turned_round = true;
+    if (turned < kTurnedYaw) state_.turned_round = false;
+  }
   tryFacingTheCameraWithHandsSwapped(in, pose, out);
   state_.pose = pose;
   kin.forward(pose, posed_);
@@ -451,11 +456,8 @@ void SkeletonFitter::swapHandLabels(const FitInput& in) {
 // hypothesis with the hands exchanged, arms crossed in front, scored lower
 // there (synthetic:reach_forward: both hands 30 cm off in frames 125-163).
 void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
-  if (yaw_dof_ < 0) return;
-  const double turned = std::abs(pose[yaw_dof_]);
-  if (turned >= kTurnedRoundYaw) state_.turned_round = true;
-  if (turned < kTurnedYaw) state_.turned_round = false;
-  if (!state_.turned_round || state_.heading_centre != 0 || state_.walk.norm() > kWalkingSpeed) return;
+  if (yaw_dof_ < 0 || !state_.turned_round || state_.heading_centre != 0 || state_.walk.norm() > kWalkingSpeed)
+    return;
   const Track* left = trackOf(state_.labels, in.tracks, FeatureRole::LeftHand);
   const Track* right = trackOf(state_.labels, in.tracks, FeatureRole::RightHand);
   if (!left || !right || left->state != TrackState::Measured || right->state != TrackState::Measured) return;

@@ -250,7 +250,8 @@ SegmenterState Segmenter::saveState() const {
 
 void Segmenter::restoreState(const SegmenterState& state) {
   background_.restoreState(state.background);
-  // A buffer of its own: previous_map_ may be the caller's output.
+  // A buffer of its own, not shared with the saved state (which stays as
+  // saved: it may be restored again).
   previous_map_ = state.user_map.clone();
   next_id_ = state.next_id;
   previous_user_id_ = state.user_id;
