@@ -121,6 +121,19 @@ bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
          std::equal(a.datastart, a.dataend, b.datastart);
 }
 
+// Two maps of one input, byte for byte (every grid, the padding included).
+void expectSameMap(const GeodesicMap& expected, const GeodesicMap& map) {
+  EXPECT_EQ(expected.source, map.source);
+  EXPECT_EQ(expected.body_pixels, map.body_pixels);
+  EXPECT_EQ(expected.reached_pixels, map.reached_pixels);
+  EXPECT_EQ(expected.island_pixels, map.island_pixels);
+  EXPECT_EQ(expected.max_distance, map.max_distance);
+  EXPECT_TRUE(sameBytes(expected.distance_padded, map.distance_padded));
+  EXPECT_TRUE(sameBytes(expected.predecessor_padded, map.predecessor_padded));
+  EXPECT_TRUE(sameBytes(expected.points_padded, map.points_padded));
+  EXPECT_TRUE(sameBytes(expected.islands, map.islands));
+}
+
 TEST(Geodesic, TheUsersBoxGivesTheWholeMasksMap) {
   // The pipeline passes the segmenter's user_box; the map must be the one
   // the whole mask gives, byte for byte.
@@ -141,15 +154,7 @@ TEST(Geodesic, TheUsersBoxGivesTheWholeMasksMap) {
     mapper.process(depth, segment.user_mask, segment.centroid, camera, whole);
     mapper.process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, boxed);
     EXPECT_EQ(cv::countNonZero(segment.user_mask(segment.user_box)), cv::countNonZero(segment.user_mask));
-    EXPECT_EQ(whole.source, boxed.source);
-    EXPECT_EQ(whole.body_pixels, boxed.body_pixels);
-    EXPECT_EQ(whole.reached_pixels, boxed.reached_pixels);
-    EXPECT_EQ(whole.island_pixels, boxed.island_pixels);
-    EXPECT_EQ(whole.max_distance, boxed.max_distance);
-    EXPECT_TRUE(sameBytes(whole.distance_padded, boxed.distance_padded));
-    EXPECT_TRUE(sameBytes(whole.predecessor_padded, boxed.predecessor_padded));
-    EXPECT_TRUE(sameBytes(whole.points_padded, boxed.points_padded));
-    EXPECT_TRUE(sameBytes(whole.islands, boxed.islands));
+    expectSameMap(whole, boxed);
   }
   EXPECT_GE(with_user, 5);
 }
@@ -174,14 +179,7 @@ TEST(Geodesic, AReusedOutputGivesAFreshOnesMap) {
     segmenter.process(depth, camera, segment);
     GeodesicMap fresh;
     GeodesicMapper(mapper.params()).process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, fresh);
-    const auto expectFresh = [&](const GeodesicMap& map) {
-      EXPECT_EQ(fresh.reached_pixels, map.reached_pixels);
-      EXPECT_EQ(fresh.island_pixels, map.island_pixels);
-      EXPECT_TRUE(sameBytes(fresh.distance_padded, map.distance_padded));
-      EXPECT_TRUE(sameBytes(fresh.predecessor_padded, map.predecessor_padded));
-      EXPECT_TRUE(sameBytes(fresh.points_padded, map.points_padded));
-      EXPECT_TRUE(sameBytes(fresh.islands, map.islands));
-    };
+    const auto expectFresh = [&](const GeodesicMap& map) { expectSameMap(fresh, map); };
     mapper.process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, reused);
     expectFresh(reused);
     if (++compared % 3 == 0) {
@@ -225,12 +223,7 @@ TEST(Geodesic, AnOutputItDidNotWriteIsClearedOffTheBody) {
                                                         &poisoned.points_padded, &poisoned.islands})
         std::memset(m->data, garbage, m->total() * m->elemSize());
       GeodesicMapper(mapper.params()).process(depth, mask, box, centroid, kCamera, poisoned);
-      EXPECT_EQ(reused.reached_pixels, poisoned.reached_pixels);
-      EXPECT_EQ(reused.island_pixels, poisoned.island_pixels);
-      EXPECT_TRUE(sameBytes(reused.distance_padded, poisoned.distance_padded));
-      EXPECT_TRUE(sameBytes(reused.predecessor_padded, poisoned.predecessor_padded));
-      EXPECT_TRUE(sameBytes(reused.points_padded, poisoned.points_padded));
-      EXPECT_TRUE(sameBytes(reused.islands, poisoned.islands));
+      expectSameMap(reused, poisoned);
     }
   }
   EXPECT_GT(reused.island_pixels, 0);  // the last frame's block
