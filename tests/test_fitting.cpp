@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <initializer_list>
+#include <limits>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -593,12 +594,14 @@ TEST(SkeletonFitting, WalkingAwayTheFitTurnsItsBackToTheCamera) {
   }
 }
 
-// Tracks a whole built-in clip and scores the frames from `first_scored` on.
-EvalSummary scoreClip(const std::string& clip, const ParamSet& params = {}, std::int64_t first_scored = 0) {
+// Tracks a built-in clip and scores its frames from `first_scored` to
+// `last_scored` (the clip's end by default), stopping there.
+EvalSummary scoreClip(const std::string& clip, const ParamSet& params = {}, std::int64_t first_scored = 0,
+                      std::int64_t last_scored = std::numeric_limits<std::int64_t>::max()) {
   JointScorer scorer;
   test::runPipeline("synthetic:" + clip, params, [&](const FrameResult& r) {
     if (r.index >= first_scored) scorer.add(r.index, r.skeleton, *r.truth);
-    return true;
+    return r.index < last_scored;
   });
   return scorer.summary();
 }
@@ -623,12 +626,7 @@ TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
 // change tracks, and once the tracks are lost the hands' extrapolator keeps
 // them on the crossed forearms.
 TEST(SkeletonFitting, CrossedHandsKeepTheirLabelsThroughTheCrossing) {
-  JointScorer scorer;
-  test::runPipeline("synthetic:cross_arms", {}, [&](const FrameResult& r) {
-    if (r.index >= 130) scorer.add(r.index, r.skeleton, *r.truth);
-    return r.index < 190;
-  });
-  for (const auto& j : scorer.summary().joints) {
+  for (const auto& j : scoreClip("cross_arms", {}, 130, 190).joints) {
     if (j.name != "left_hand" && j.name != "right_hand") continue;
     SCOPED_TRACE(j.name);
     EXPECT_GT(j.visible, 50);
@@ -642,12 +640,7 @@ TEST(SkeletonFitting, CrossedHandsKeepTheirLabelsThroughTheCrossing) {
 // front) scored lower in six frames, each hand then 30 cm off. A fit that has
 // not turned side-on since it last faced the camera has not turned round.
 TEST(SkeletonFitting, ReachingTowardTheCameraTheHandsKeepTheirSides) {
-  JointScorer scorer;
-  test::runPipeline("synthetic:reach_forward", {}, [&](const FrameResult& r) {
-    if (r.index >= 100) scorer.add(r.index, r.skeleton, *r.truth);
-    return r.index < 210;
-  });
-  for (const auto& j : scorer.summary().joints) {
+  for (const auto& j : scoreClip("reach_forward", {}, 100, 210).joints) {
     if (j.name != "left_hand" && j.name != "right_hand") continue;
     SCOPED_TRACE(j.name);
     EXPECT_GT(j.visible, 100);
