@@ -9,6 +9,7 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#include "core/util/mat_fill.h"
 
 namespace opensf {
 namespace {
@@ -69,16 +70,7 @@ void GeodesicMapper::clearCells(GeodesicMap& out, cv::Rect area, cv::Rect keep) 
       std::fill_n(out.islands.ptr<std::uint8_t>(y) + r.x, r.width, std::uint8_t{0});
     }
   };
-  // The rows of `area` above and below `keep`, and beside it on its rows.
-  keep &= area;
-  if (keep.empty()) {
-    clear(area);
-    return;
-  }
-  clear(cv::Rect(area.x, area.y, area.width, keep.y - area.y));
-  clear(cv::Rect(area.x, keep.y + keep.height, area.width, area.y + area.height - keep.y - keep.height));
-  clear(cv::Rect(area.x, keep.y, keep.x - area.x, keep.height));
-  clear(cv::Rect(keep.x + keep.width, keep.y, area.x + area.width - keep.x - keep.width, keep.height));
+  forEachPieceOutside(area, keep, clear);
 }
 
 void GeodesicMapper::clearBorder(GeodesicMap& out) {

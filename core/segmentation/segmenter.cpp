@@ -200,18 +200,7 @@ void Segmenter::clearOutput(cv::Mat1b& image, const Written& written, cv::Rect k
     fillMat(image, std::uint8_t{0});
     return;
   }
-  // The written area without `keep`: the rows above and below it, and
-  // beside it on its rows.
-  const cv::Rect area = written.area;
-  keep &= area;
-  if (keep.empty()) {
-    clearRect(image, area);
-    return;
-  }
-  clearRect(image, cv::Rect(area.x, area.y, area.width, keep.y - area.y));
-  clearRect(image, cv::Rect(area.x, keep.y + keep.height, area.width, area.y + area.height - keep.y - keep.height));
-  clearRect(image, cv::Rect(area.x, keep.y, keep.x - area.x, keep.height));
-  clearRect(image, cv::Rect(keep.x + keep.width, keep.y, area.x + area.width - keep.x - keep.width, keep.height));
+  forEachPieceOutside(written.area, keep, [&](cv::Rect piece) { clearRect(image, piece); });
 }
 
 int Segmenter::gapFor(int width) { return std::max(4, width / 50); }
