@@ -138,6 +138,17 @@ double worstJointError(const SkeletonKinematics& kin, const PoseVector& a, const
   return worst;
 }
 
+// A target free behind holds its joint only from the front: behind the
+// point along the camera ray costs nothing, in front or beside it does.
+TEST(PoseMinimisers, ATargetFreeBehindHoldsOnlyFromTheFront) {
+  JointTarget t{.active = true, .point = {0, 0, 2}, .weight = 1, .free_behind = true};
+  EXPECT_NEAR(t.offset({0, 0, 2.3}).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(t.offset({0, 0, 1.8}).isApprox(Eigen::Vector3d(0, 0, -0.2)));
+  EXPECT_TRUE(t.offset({0.1, 0, 2.3}).isApprox(Eigen::Vector3d(0.1, 0, 0)));
+  t.free_behind = false;
+  EXPECT_TRUE(t.offset({0, 0, 2.3}).isApprox(Eigen::Vector3d(0, 0, 0.3)));
+}
+
 TEST(PoseMinimisers, CcdConvergesOnAKnownPose) {
   SkeletonKinematics kin(skeletonModel("upper"));
   const PoseVector truth = targetPose(kin);
@@ -648,6 +659,23 @@ TEST(SkeletonFitting, ReachingTowardTheCameraTheHandsKeepTheirSides) {
   }
 }
 
+// Turning on the spot, side-on, the far shoulder's pixel shows the near
+// shoulder: pulled there, it turned the fit to face the camera, and the back
+// view was fitted as a front view, both hands on the wrong sides (at 1.80 m:
+// right hand 47 cm off in frames 128-205, left 47 cm in 155-234). Held only
+// from the front it follows the turn (left and right hand within 10 cm in
+// 4% and 0% of their visible frames 128-240 before, 77% and 61% after).
+TEST(SkeletonFitting, TurningOnTheSpotTheHandsKeepTheirSides) {
+  ParamSet params;
+  params.synthetic.height = 1.80;
+  for (const auto& j : scoreClip("turn", params, 128, 240).joints) {
+    if (j.name != "left_hand" && j.name != "right_hand") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 60);
+    EXPECT_GT(j.within10(), 0.5);
+  }
+}
+
 // Above the manual's 0.3 m search radius the fit fell off a cliff (55 cm
 // mean on synthetic:still at 0.35 m): a long-lived bump just above the torso
 // took the head, and a hand's id moved to a foot. Both rules are in the
@@ -786,7 +814,10 @@ TEST(SkeletonFitting, AHandNotSeenYetIsNotMadeUp) {
 // issue's targets, which are not met yet. Detection is below 100% because the
 // skeleton waits for the head while the person walks in (4-5% of frames).
 TEST(SkeletonFitting, SyntheticAccuracyDoesNotRegress) {
-  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 3.6}, {"t_pose", 3.7}, {"wave_right", 4.2}, {"turn", 7.5}}) {
+  // turn: 7.5 cm at the default 1.75 m, 6.6 before the far shoulder was held
+  // only from the front; over five heights and two seeds its mean fell from
+  // 11.4 to 9.0 cm.
+  for (const auto& [clip, max_mean_cm] : {std::pair{"still", 3.6}, {"t_pose", 3.7}, {"wave_right", 4.2}, {"turn", 8.0}}) {
     SCOPED_TRACE(clip);
     const EvalSummary e = scoreClip(clip);
     EXPECT_LT(100 * e.overall.meanError(), max_mean_cm);

@@ -34,7 +34,7 @@ void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const 
     const JointTarget& t = targets[j];
     if (!t.active) continue;
     const Eigen::Vector3d& p = t.at_tip ? posed_.tip[j] : posed_.position[j];
-    out.segment<3>(r) = std::sqrt(t.weight) * (p - t.point);
+    out.segment<3>(r) = std::sqrt(t.weight) * t.offset(p);
     r += 3;
   }
   const double angle = std::sqrt(angle_pull);

@@ -6,6 +6,7 @@
 // dof by a line search on the energy, chains from the end effector up to
 // the root) and Levenberg-Marquardt (Eigen's, on the residual vector, with
 // the joint limits folded in by a sine mapping).
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,6 +20,20 @@ struct JointTarget {
   bool at_tip = false;   // the target is for the joint's tip (an end effector's feature)
   Eigen::Vector3d point{0, 0, 0};
   double weight = 0;     // of the squared distance
+  // The joint may lie anywhere behind the point along its camera ray (a
+  // joint that may be hidden: JointDef::may_be_hidden); only in front of
+  // it, or beside it, does it cost.
+  bool free_behind = false;
+  // From the target to where the joint is, less what free_behind allows.
+  Eigen::Vector3d offset(const Eigen::Vector3d& joint) const {
+    Eigen::Vector3d d = joint - point;
+    const double n = point.norm();
+    if (free_behind && n > 0) {
+      const Eigen::Vector3d ray = point / n;
+      d -= ray * std::max(0.0, d.dot(ray));
+    }
+    return d;
+  }
 };
 
 class PoseProblem {
@@ -53,7 +68,7 @@ class PoseProblem {
   // the prior on dof i (the pull, the heading; the size's pull at sizeIndex).
   double jointEnergy(int j, const Eigen::Vector3d& position, const Eigen::Vector3d& tip) const {
     const JointTarget& t = targets[j];
-    return t.active ? t.weight * ((t.at_tip ? tip : position) - t.point).squaredNorm() : 0.0;
+    return t.active ? t.weight * t.offset(t.at_tip ? tip : position).squaredNorm() : 0.0;
   }
   double dofPrior(const PoseVector& pose, int i) const;
   // Dof i's limits, the yaw's around heading_centre.

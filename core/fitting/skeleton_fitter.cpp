@@ -190,7 +190,13 @@ void SkeletonFitter::updateHeading(PoseProblem& problem) {
   }
   problem.heading_centre = state_.heading_centre;
   problem.clamp(state_.pose);
-  if (params_.fitting.heading_from_walk && state_.walk.norm() > kWalkingSpeed) {
+  // Only while the points' mean walks too: the torso point jumps by 10 cm
+  // or more as a body turns side-on on the spot, and its pull turned such
+  // fits to face the camera (synthetic:turn at 1.80 m, frame 128: 0.040
+  // metres per frame against the mean's 0.007). Tried alone (session 11)
+  // this was worse: those pulls had hidden the far shoulder's pull toward
+  // the camera, which computeTargets now leaves out.
+  if (body_walking && state_.walk.norm() > kWalkingSpeed) {
     // Facing along the walk, as the facing nearest the window's centre,
     // within the window. Walking away in the window facing the camera, the
     // pull goes to its nearest limit, side-on (a model free to turn round
@@ -264,10 +270,16 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
         // window over its whole body part: an arm swinging or crossed in
         // front must not drag the torso toward the camera (measured: 8.1 ->
         // 6.4 cm over all clips, with the hand labels' hand-over; the wide
-        // window on the shoulders too did worse).
+        // window on the shoulders too did worse). A joint that may be hidden
+        // is held only from the front: side-on, the surface under the far
+        // shoulder is the near one's, and pulling it there turned the fit
+        // toward the camera (synthetic:turn, frame 130, the person at -81
+        // degrees: the far shoulder's term cost twice as much at -80 as at
+        // -60, where the fit went).
         if (def.energy == JointEnergy::BodyCloud &&
             surfaceUnder(in, posed.position[j], j == 0 ? def.radius * size : 0.0, 0.75, found)) {
           t = {true, false, behindSurface(found, def.radius * size), kCloudWeight};
+          t.free_behind = def.may_be_hidden;
           evidence_[j] = Evidence::Measured;
           break;
         }

@@ -54,6 +54,7 @@ JointDef arm(int torso, double side, std::string_view shoulder) {
             rot(DofKind::RotateY, 0, -90, 90)};
   j.energy = JointEnergy::BodyCloud;
   j.radius = 0.045;
+  j.may_be_hidden = true;
   return j;
 }
 

@@ -54,6 +54,10 @@ struct JointDef {
   // the joint's frame at reference size.
   Eigen::Vector3d tip{0, 0, 0};
   double radius = 0.05;     // depth of the joint below the body's visible surface (reference size)
+  // The surface seen at the joint's pixel may be another part in front of
+  // it (side-on, the far shoulder is behind the near one): its body-cloud
+  // target holds it only from the front.
+  bool may_be_hidden = false;
   bool hidden = false;      // a pivot of the kinematics, not a joint of the model's output
 };
 
