@@ -168,6 +168,20 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   int* stack = stack_.data();
   for (int y = 0; y < rh; ++y) {
     for (int x = 0; x < rw; ++x) {
+#if CV_SIMD128
+      // Most cells start no patch (off the body, or flooded already): skip
+      // them four at a time up to the first that does. Nothing is flooded
+      // between, so it is the cell the scalar scan stops at.
+      for (const int* b = bands + (y + 1) * ps + 1; x + 4 <= rw; x += 4) {
+        const int starts = cv::v_signmask((cv::v_load(b + x) >= cv::v_setzero_s32()) &
+                                          (cv::v_load(labels + (b - bands) + x) < cv::v_setzero_s32()));
+        if (starts != 0) {
+          x += __builtin_ctz(static_cast<unsigned>(starts));
+          break;
+        }
+      }
+      if (x >= rw) break;
+#endif
       const int start = (y + 1) * ps + x + 1;
       if (bands[start] < 0 || labels[start] >= 0) continue;
       const int band = bands[start];
