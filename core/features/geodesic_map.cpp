@@ -150,7 +150,47 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
     const auto* d = depth.ptr<std::uint16_t>(y * step);
     const auto* m = user_mask.ptr<std::uint8_t>(y * step);
     const float ry = rays_.ry(y);
-    for (int x = x0; x < x1; ++x) {
+    int x = x0;
+#if CV_SIMD128
+    // Four cells at a time, without a branch at the body's edge: each lane
+    // computes the scalar code's floats (below); off the body the selects
+    // give its zeros and -1. The source is the first cell of least d2, as
+    // the scalar scan's "d2 < best" finds it.
+    {
+      const cv::v_float32x4 mm = cv::v_setall_f32(0.001f), vry = cv::v_setall_f32(ry);
+      const cv::v_float32x4 zero = cv::v_setzero_f32(), inf = cv::v_setall_f32(std::numeric_limits<float>::infinity());
+      const cv::v_float32x4 none = cv::v_setall_f32(-1.0f), lane(0, 1, 2, 3);
+      const cv::v_float32x4 dv = cv::v_setall_f32(static_cast<float>(y) - cv_);
+      const cv::v_float32x4 dv2 = dv * dv;
+      const cv::v_uint32x4 no_reading = cv::v_setzero_u32();
+      for (; x + 4 <= x1; x += 4) {
+        const int u = x * step;
+        const cv::v_uint32x4 raw(d[u], d[u + step], d[u + 2 * step], d[u + 3 * step]);
+        const cv::v_uint32x4 marked(m[u], m[u + step], m[u + 2 * step], m[u + 3 * step]);
+        const cv::v_float32x4 on = cv::v_reinterpret_as_f32((raw != no_reading) & (marked != no_reading));
+        const int on_bits = cv::v_signmask(on);
+        const int i = (y + 1) * stride + x + 1;
+        if (on_bits == 0) {  // outside the body: the common case in a box's corners
+          cv::v_store_interleave(pts[i].val, zero, zero, zero);
+          cv::v_store(dist + i, none);
+          continue;
+        }
+        const cv::v_float32x4 z = cv::v_cvt_f32(cv::v_reinterpret_as_s32(raw)) * mm;
+        cv::v_store_interleave(pts[i].val, cv::v_select(on, cv::v_load(rays_.rx() + x) * z, zero),
+                               cv::v_select(on, vry * z, zero), cv::v_select(on, z, zero));
+        cv::v_store(dist + i, cv::v_select(on, inf, none));
+        body_pixels += __builtin_popcount(static_cast<unsigned>(on_bits));
+        const cv::v_float32x4 du = cv::v_setall_f32(static_cast<float>(x)) + lane - cv::v_setall_f32(cu);
+        const cv::v_float32x4 candidate = cv::v_select(on, du * du + dv2, inf);
+        const float least = cv::v_reduce_min(candidate);
+        if (least < best) {
+          best = least;
+          source = i + __builtin_ctz(static_cast<unsigned>(cv::v_signmask(candidate == cv::v_setall_f32(least))));
+        }
+      }
+    }
+#endif
+    for (; x < x1; ++x) {
       const int u = x * step;
       const int i = (y + 1) * stride + x + 1;
       if (!m[u] || d[u] == 0) {
@@ -319,6 +359,22 @@ void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
     for (int y = cells_.y; y < cells_.y + cells_.height; ++y) {
       const int row = (y + 1) * stride + cells_.x + 1;
       for (int start = row; start < row + cells_.width; ++start) {
+#if CV_SIMD128
+        // Most cells are reached (or on an island flooded already): skip
+        // them four at a time up to the first that starts a flood. Nothing
+        // is flooded between, so it is the cell the scalar scan stops at.
+        for (; start + 4 <= row + cells_.width; start += 4) {
+          const cv::v_float32x4 magnitude = cv::v_abs(cv::v_load(dist + start));
+          const cv::v_int32x4 unflooded = cv::v_load(component_.data() + start) < cv::v_setzero_s32();
+          const int starts = cv::v_signmask(
+              cv::v_reinterpret_as_s32(magnitude == cv::v_setall_f32(std::numeric_limits<float>::infinity())) & unflooded);
+          if (starts != 0) {
+            start += __builtin_ctz(static_cast<unsigned>(starts));
+            break;
+          }
+        }
+        if (start >= row + cells_.width) break;
+#endif
         if (!std::isinf(dist[start]) || component_[static_cast<std::size_t>(start)] >= 0) continue;
         // Flood the island (8-connected, unreached pixels).
         island_.clear();
