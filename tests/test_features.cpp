@@ -15,6 +15,7 @@
 #include "core/params/param_table.h"
 #include "core/eval/feature_scoring.h"
 #include "core/pipeline/pipeline.h"
+#include "core/segmentation/segmenter.h"
 #include "core/sources/source_factory.h"
 #include "tests/test_support.h"
 
@@ -217,6 +218,46 @@ void render(const cv::Mat1w& depth, const FrameResult& r, const FrameTruth& trut
   cv::circle(image, r.features.torso_pixel, 5, {255, 0, 0}, cv::FILLED);
   for (const cv::Rect& box : {truth.head, truth.left_hand, truth.right_hand}) cv::rectangle(image, box, {0, 200, 0});
   cv::imwrite(path.string(), image);
+}
+
+TEST(Features, TheMapsBodyCellsGiveTheWholeGridsPatchesAndFeatures) {
+  // The detector smooths, bands and scans only the map's cells that may be
+  // on the body (GeodesicMap::cells, plus a margin): the patches and the
+  // features must be those of the whole grid (cells not known), byte for byte.
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  const auto camera = CameraIntrinsics::kinectV1(640, 480);
+  Segmenter segmenter{Segmenter::Params{}};
+  UserSegment segment;
+  segmenter.process(cv::Mat1w(480, 640, std::uint16_t{0}), camera, segment);  // background-removed frames
+  GeodesicMapper mapper;
+  FeatureDetector boxed_detector, whole_detector;
+  GeodesicMap map;
+  FeatureSet boxed, whole;
+  int compared = 0;
+  for (const FrameTruth& truth : kSkeltrack) {
+    SCOPED_TRACE(truth.file);
+    const cv::Mat1w depth = readDepthPng(dir / truth.file);
+    segmenter.process(depth, camera, segment);
+    mapper.process(depth, segment.user_mask, segment.user_box, segment.centroid, camera, map);
+    if (!map.valid()) continue;
+    ASSERT_FALSE(map.cells.empty());
+    EXPECT_LT(map.cells.area(), map.width * map.height);  // a box, not the grid
+    boxed_detector.process(map, boxed);
+    map.cells = {};
+    whole_detector.process(map, whole);
+    ++compared;
+    ASSERT_EQ(boxed.patches.size(), whole.patches.size());
+    EXPECT_EQ(cv::countNonZero(boxed.patches != whole.patches), 0);
+    EXPECT_EQ(boxed.patch_count, whole.patch_count);
+    EXPECT_EQ(boxed.tip_patches, whole.tip_patches);
+    ASSERT_EQ(boxed.points.size(), whole.points.size());
+    for (std::size_t k = 0; k < whole.points.size(); ++k) {
+      EXPECT_EQ(boxed.points[k].working, whole.points[k].working);
+      EXPECT_EQ(boxed.points[k].geodesic, whole.points[k].geodesic);
+    }
+    EXPECT_EQ(boxed.paths, whole.paths);
+  }
+  EXPECT_GE(compared, 5);
 }
 
 TEST(Features, RealFramesHaveHeadAndBothHands) {

@@ -106,8 +106,14 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   // the working grid's own size (the default) that is the map itself, read
   // in place (a view: 77 KB less written and read again per frame).
   cv::Mat1f resized;
+  // Only the cells that may be on the body and a one-cell margin (off the
+  // body: every smoothed value outside is -1, as the median of -1s) are
+  // smoothed, banded and scanned below; the rest is off the body.
+  cv::Rect body(0, 0, rw, rh);
   if (rw == map.width && rh == map.height) {
     resized = map.distance();
+    if (!map.cells.empty())
+      body = cv::Rect(map.cells.x - 1, map.cells.y - 1, map.cells.width + 2, map.cells.height + 2) & body;
   } else {
     resized_.create(rh, rw);
     source_x_.resize(static_cast<std::size_t>(rw));
@@ -120,7 +126,11 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
     resized = resized_;
   }
   // 3x3 median against speckle; it must not grow the body, only smooth it.
-  cv::medianBlur(resized, smoothed_, 3);
+  // (Into a continuous header of the box's size over a buffer kept at the
+  // grid's: no allocation when the box changes.)
+  if (smoothed_.rows != rh || smoothed_.cols != rw) smoothed_.create(rh, rw);
+  cv::Mat1f smoothed(body.height, body.width, smoothed_.ptr<float>(0));
+  cv::medianBlur(resized(body), smoothed, 3);
   const float band_width = static_cast<float>(std::max(1e-3, params_.iso_patch_width));
   // Bands and patch labels on a grid with a one-cell border off the body
   // (band -1), so the flood below needs no bounds checks.
@@ -137,24 +147,30 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   // by cell index (no division back to x and y per cell).
   smoothed_padded_.create(rh + 2, ps);
   for (int y = 0; y < rh; ++y) {
-    const auto* r = resized.ptr<float>(y);
-    const auto* s = smoothed_.ptr<float>(y);
     auto* b = bands_.ptr<int>(y + 1) + 1;
-    b[-1] = b[rw] = -1;
-    std::copy_n(s, rw, smoothed_padded_.ptr<float>(y + 1) + 1);
+    if (y < body.y || y >= body.y + body.height) {
+      std::fill_n(b - 1, ps, -1);
+      continue;
+    }
+    std::fill(b - 1, b + body.x, -1);
+    std::fill(b + body.x + body.width, b + rw + 1, -1);
+    const auto* r = resized.ptr<float>(y) + body.x;
+    const auto* s = smoothed.ptr<float>(y - body.y);
+    b += body.x;
+    std::copy_n(s, body.width, smoothed_padded_.ptr<float>(y + 1) + 1 + body.x);
     int x = 0;
 #if CV_SIMD128
     // Four at a time (GCC leaves the division with its condition scalar);
     // divps and the truncation give the scalar loop's values.
     const cv::v_float32x4 zero = cv::v_setzero_f32(), width = cv::v_setall_f32(band_width);
     const cv::v_int32x4 none = cv::v_setall_s32(-1);
-    for (; x + 4 <= rw; x += 4) {
+    for (; x + 4 <= body.width; x += 4) {
       const cv::v_float32x4 rv = cv::v_load(r + x), sv = cv::v_load(s + x);
       const cv::v_int32x4 off = cv::v_reinterpret_as_s32((rv < zero) | (sv < zero));
       cv::v_store(b + x, cv::v_select(off, none, cv::v_trunc(sv / width)));
     }
 #endif
-    for (; x < rw; ++x) b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
+    for (; x < body.width; ++x) b[x] = (r[x] < 0 || s[x] < 0) ? -1 : static_cast<int>(s[x] / band_width);
   }
 
   // Iso-patches: 8-connected regions of one band, flooded with an explicit
@@ -166,13 +182,14 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
   const float* smooth = smoothed_padded_.ptr<float>(0);
   const int neighbours[8] = {-ps - 1, -ps, -ps + 1, -1, 1, ps - 1, ps, ps + 1};
   int* stack = stack_.data();
-  for (int y = 0; y < rh; ++y) {
-    for (int x = 0; x < rw; ++x) {
+  const int scan_end = body.x + body.width;  // (bands are -1 outside the body's box: no patch starts there)
+  for (int y = body.y; y < body.y + body.height; ++y) {
+    for (int x = body.x; x < scan_end; ++x) {
 #if CV_SIMD128
       // Most cells start no patch (off the body, or flooded already): skip
       // them four at a time up to the first that does. Nothing is flooded
       // between, so it is the cell the scalar scan stops at.
-      for (const int* b = bands + (y + 1) * ps + 1; x + 4 <= rw; x += 4) {
+      for (const int* b = bands + (y + 1) * ps + 1; x + 4 <= scan_end; x += 4) {
         const int starts = cv::v_signmask((cv::v_load(b + x) >= cv::v_setzero_s32()) &
                                           (cv::v_load(labels + (b - bands) + x) < cv::v_setzero_s32()));
         if (starts != 0) {
@@ -180,7 +197,7 @@ void FeatureDetector::process(const GeodesicMap& map, FeatureSet& out) {
           break;
         }
       }
-      if (x >= rw) break;
+      if (x >= scan_end) break;
 #endif
       const int start = (y + 1) * ps + x + 1;
       if (bands[start] < 0 || labels[start] >= 0) continue;

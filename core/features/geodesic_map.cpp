@@ -93,6 +93,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   out.body_pixels = out.reached_pixels = out.island_pixels = 0;
   if (depth.empty() || user_mask.size() != depth.size()) {
     out.width = out.height = 0;
+    out.cells = {};
     out.distance_padded.release();
     out.predecessor_padded.release();
     out.points_padded.release();
@@ -136,6 +137,7 @@ void GeodesicMapper::process(const cv::Mat1w& depth, const cv::Mat1b& user_mask,
   const int x0 = box.empty() ? 0 : firstCell(box.x), x1 = box.empty() ? 0 : std::min(w, firstCell(box.x + box.width));
   const int y0 = box.empty() ? 0 : firstCell(box.y), y1 = box.empty() ? 0 : std::min(h, firstCell(box.y + box.height));
   cells_ = cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
+  out.cells = cells_;
   clearCells(out, reused ? written_.cells : cv::Rect(0, 0, w, h), cells_);
   // Every cell of cells_ is written below (distance, point, island) or by
   // the Dijkstra (predecessor, from -1), and nothing outside it.

@@ -32,6 +32,8 @@ struct GeodesicMap {
   cv::Mat1b islands;               // width x height: 255 = body pixel the source cannot reach over
                                    // gated edges (bridged islands get distances but stay marked)
   cv::Point source{-1, -1};        // working pixel Dijkstra started from; (-1, -1) = no body
+  cv::Rect cells;                  // working cells that may be on the body: every other is off it
+                                   // (empty: not known, any cell may be)
   float max_distance = 0;
   int body_pixels = 0;
   int reached_pixels = 0;
