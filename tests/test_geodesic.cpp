@@ -91,6 +91,18 @@ TEST(Geodesic, CentroidOffTheBodyStartsAtTheNearestBodyPixel) {
   EXPECT_EQ(map.reached_pixels, map.body_pixels);
 }
 
+TEST(Geodesic, TheSourceIsTheFirstOfTheNearestBodyPixels) {
+  // A centroid halfway between body pixels: of the equally near ones, the
+  // first in row order (the cells are looked at four at a time: a tie inside
+  // a group of four, across two groups and across rows).
+  cv::Mat1w d(kH, kW, std::uint16_t{0});
+  d(cv::Rect(40, 50, 80, 20)).setTo(2000);
+  EXPECT_EQ(run(d, {}, {80.5f, 60}).source, cv::Point(80, 60));
+  EXPECT_EQ(run(d, {}, {79.5f, 60}).source, cv::Point(79, 60));
+  EXPECT_EQ(run(d, {}, {81.5f, 59.5f}).source, cv::Point(81, 59));
+  EXPECT_EQ(run(d, {}, {30.0f, 60}).source, cv::Point(40, 60));  // off the body: the nearest edge pixel
+}
+
 TEST(Geodesic, FourNeighboursAreLongerOnDiagonals) {
   cv::Mat1w d(kH, kW, std::uint16_t{0});
   d(cv::Rect(40, 20, 80, 80)).setTo(2000);
