@@ -634,6 +634,22 @@ TEST(SkeletonFitting, CrossedHandsKeepTheirLabelsThroughTheCrossing) {
   }
 }
 
+// At 1.90 m the crossing is lost (one hand's track dies while the hands are
+// together) and, crossed on the chest, the hands have no extremum: the
+// tracker moved both hand ids to the shoulders' bumps, and the hands sat
+// there through the hold, 38-44 cm off. A track at a fitted shoulder is no
+// hand (HandLabels.AShouldersBumpIsNoHand): the hands stay on the extrapolator.
+TEST(SkeletonFitting, CrossedHandsDoNotGoToTheShoulders) {
+  ParamSet params;
+  params.synthetic.height = 1.90;
+  for (const auto& j : scoreClip("cross_arms", params, 140, 190).joints) {
+    if (j.name != "left_hand" && j.name != "right_hand") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 40);
+    EXPECT_LT(j.meanError(), 0.3);
+  }
+}
+
 // synthetic:reach_forward stretches both arms toward the camera (frames
 // 100-210). The yaw sways by 30-45 degrees there, and the turn-round
 // hypothesis (facing the camera, hand labels exchanged, the arms crossed in

@@ -303,6 +303,31 @@ TEST(HandLabels, AHandLabelOnAFootIsDropped) {
   EXPECT_EQ(roleOf(hands({head, track(1, {0.17f, 0.35f, 0}, 30, 1.2f)}, before), 1), Role::LeftHand);
 }
 
+// Crossed forearms on the chest leave the hands no extremum, and the tracker
+// moved the hand ids to the shoulders' bumps (synthetic:cross_arms at 1.90 m:
+// both hands 40 cm off through the hold). A track at a fitted shoulder is no
+// hand: not labelled, and a label on it is dropped; a hand a forearm from the
+// shoulder, or any hand without fitted shoulders, is one.
+TEST(HandLabels, AShouldersBumpIsNoHand) {
+  const TrackClassifier c = classifier();
+  const Track head = track(9, {0, -0.7f, 0});
+  const Track bump = track(1, {0.2f, -0.45f, 0.05f}, 30, 0.7f);  // the left shoulder's
+  ClassifierCues cues;
+  cues.has_shoulders = true;
+  cues.shoulders = {(kTorso + Eigen::Vector3f(0.18f, -0.42f, 0.1f)).cast<double>(),
+                    (kTorso + Eigen::Vector3f(-0.18f, -0.42f, 0.1f)).cast<double>()};
+  const Classified fresh = classify(c, "upper", {head, bump}, torsoOnly(), {{9, Role::Head}}, cues);
+  EXPECT_EQ(roleOf(fresh.labels, 1), Role::None);
+  EXPECT_EQ(fresh.check(1, Role::LeftHand).reason, R::AtShoulder);
+  EXPECT_NEAR(fresh.check(1, Role::LeftHand).limit, 0.13, 1e-6);
+  const TrackLabels held = {{9, Role::Head}, {1, Role::LeftHand}};
+  EXPECT_EQ(roleOf(classify(c, "upper", {head, bump}, torsoOnly(), held, cues).labels, 1), Role::None);
+  EXPECT_EQ(roleOf(classify(c, "upper", {head, bump}, torsoOnly(), held).labels, 1), Role::LeftHand);
+  const Track raised = track(1, {0.3f, -0.2f, -0.1f}, 30, 0.9f);  // a hand beside the chest, 0.32 m off
+  EXPECT_EQ(roleOf(classify(c, "upper", {head, raised}, torsoOnly(), {{9, Role::Head}}, cues).labels, 1),
+            Role::LeftHand);
+}
+
 // A foot label given walking in side-on can sit on the other foot once the
 // person faces the camera (synthetic:still, full body: the left foot's label
 // on the right foot, the right foot unlabelled, the pelvis 12 cm sideways).

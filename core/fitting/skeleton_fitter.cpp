@@ -117,6 +117,11 @@ void SkeletonFitter::setParams(const Params& params) {
     yaw_dof_ = -1;
     for (int i = 0; i < kinematics_->sizeIndex() && yaw_dof_ < 0; ++i)
       if (kinematics_->dofJoint(i) == 0 && kinematics_->dof(i).kind == DofKind::RotateY) yaw_dof_ = i;
+    shoulder_joints_ = {-1, -1};
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      if (model.joints[j].name == "left_shoulder") shoulder_joints_[0] = static_cast<int>(j);
+      if (model.joints[j].name == "right_shoulder") shoulder_joints_[1] = static_cast<int>(j);
+    }
     unfitted_joints_.clear();
     std::vector<int> output_index(model.joints.size(), -1);
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
@@ -345,6 +350,14 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   updateHeading(problem);
   const double size = state_.pose[kin.sizeIndex()];
   cues.hands_crossed = state_.crossing.crossed;
+  // Last frame's shoulders, where the fit had them and faced the camera:
+  // turning, a shoulder fitted 20-30 cm off refused the hand beside it
+  // (synthetic:walk at 1.60 m, frame 140, the hands then swapped).
+  if (state_.shoulders_tracked && (yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw)) {
+    kin.forward(state_.pose, posed_);
+    cues.has_shoulders = true;
+    cues.shoulders = {posed_.position[shoulder_joints_[0]], posed_.position[shoulder_joints_[1]]};
+  }
   classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels,
                         &out.verdicts, cues);
   followCrossedHands(in, out);
@@ -489,6 +502,7 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
   const double smoothing = std::clamp(params_.fitting.joint_smoothing, 0.0, 0.95);
   const bool smooth = smoothing > 0 && state_.output.size() == out.joints.size();
   state_.output.resize(out.joints.size());
+  int shoulders_tracked = 0;
   int o = 0;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const JointDef& def = joints[j];
@@ -521,12 +535,15 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
         sj.confidence = 0;
         break;
     }
+    if (static_cast<int>(j) == shoulder_joints_[0] || static_cast<int>(j) == shoulder_joints_[1])
+      shoulders_tracked += sj.state == JointState::Tracked;
     if (def.energy == JointEnergy::Feature) {
       const Track* track = trackOf(state_.labels, in.tracks, def.role);
       sj.track_id = track ? track->id : -1;
     }
     ++o;
   }
+  state_.shoulders_tracked = shoulders_tracked == 2;
   for (const auto& [id, role] : state_.labels) out.labels.push_back({id, featureRoleName(role)});
   out.pose.assign(state_.pose.data(), state_.pose.data() + state_.pose.size());  // reuses the storage
   out.size = static_cast<float>(state_.pose[kinematics_->sizeIndex()]);

@@ -6,6 +6,7 @@
 // and the chosen minimiser moves the pose from last frame's toward them;
 // fitting.ccd_max_iter rounds re-find the nearest neighbours in between.
 // All temporal state is one copyable value (save/restore for stepping back).
+#include <array>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -54,6 +55,9 @@ struct FitterState {
   int away_frames = 0;
   bool turned_round = false;  // turned kTurnedRoundYaw since it last faced the camera
   HandCrossingState crossing;  // hands crossed in front of the body
+  // Both shoulders were reported tracked (their targets within
+  // kSupportedDistance) on the last frame: their bumps can be told from hands.
+  bool shoulders_tracked = false;
 };
 
 struct FitInput {
@@ -141,6 +145,7 @@ class SkeletonFitter {
   std::vector<FeatureRole> roles_;             // the model's end effectors
   bool head_role_ = false;                     // one of them is the head
   int yaw_dof_ = -1;                           // the root's yaw
+  std::array<int, 2> shoulder_joints_{-1, -1};  // left, right; -1: the model has none
   std::vector<SkeletonJoint> unfitted_joints_;  // the model's output joints, not yet placed
   TrackClassifier classifier_;
   NearestBodyPoints nearest_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -66,6 +67,10 @@ constexpr double kClearlyFarther = 0.25;
 // A hand label's track this far below the hands' height limit (metres,
 // reference size) is on a foot.
 constexpr double kClearlyBelow = 0.2;
+// A hand track this near a fitted shoulder (metres, reference size) is the
+// shoulder's bump: a hand is a forearm or more from its shoulder unless the
+// elbow folds it onto the shoulder.
+constexpr double kAtShoulder = 0.13;
 // A foot this far across the body (metres, reference size) is on the wrong
 // side: feet stand nearer the midline than hands hang.
 constexpr double kFootClearlyAcross = 0.06;
@@ -272,9 +277,21 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const auto wrongSide = [&](FeatureRole role, const Track& t, Verdicts& v) {
     return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, towardRight(t));
   };
+  // Crossed forearms on the chest leave the hands no extremum, and the bumps
+  // of the shoulders took the hand labels for the hold (synthetic:cross_arms:
+  // hands 20-40 cm off, at the shoulders): a track at a fitted shoulder is
+  // no hand.
+  const double at_shoulder = kAtShoulder * size;
+  const auto shoulderDistance = [&](const Track& t) {
+    if (!cues.has_shoulders) return std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d p = t.position.cast<double>();
+    return std::min((p - cues.shoulders[0]).norm(), (p - cues.shoulders[1]).norm());
+  };
+  const auto atShoulder = [&](const Track& t) { return shoulderDistance(t) < at_shoulder; };
   // `protrusions`: a protrusion's tip may qualify (only where no extremum does).
   const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v, bool protrusions = false) {
     return free(t, role, v) && (protrusions || notProtrusion(t, role, v)) &&
+           !v.fails(t, role, atShoulder(t), VerdictReason::AtShoulder, shoulderDistance(t), at_shoulder) &&
            !v.fails(t, role, t.age < c.hand_min_lifetime, VerdictReason::TooYoung, t.age, c.hand_min_lifetime) &&
            !v.fails(t, role, t.relative.y() > c.hand_torso_height_tolerance, VerdictReason::TooLow, t.relative.y(),
                     c.hand_torso_height_tolerance) &&
@@ -301,6 +318,11 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     const bool held_lost = held->state != TrackState::Measured;
     // Far below where a hand can be: the tracker moved the id to a foot.
     if (!held_lost && held->relative.y() > c.hand_torso_height_tolerance + kClearlyBelow * size) {
+      std::erase_if(labels, [&](const auto& l) { return l.second == role; });
+      continue;
+    }
+    // At a shoulder: the tracker moved the id from the hand to the shoulder's bump.
+    if (!held_lost && atShoulder(*held)) {
       std::erase_if(labels, [&](const auto& l) { return l.second == role; });
       continue;
     }

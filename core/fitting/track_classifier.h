@@ -15,6 +15,7 @@
 // mean speed). By default (fitting.classify_by_motion off) geometry stands in
 // for it: a track far enough from the centre along the body, so a person
 // standing still is classified within the lifetimes.
+#include <array>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -50,6 +51,10 @@ struct ClassifierCues {
   // The hands passed each other (hand_crossing.h): each hand belongs on the
   // other side.
   bool hands_crossed = false;
+  // The fitted shoulders (camera frame; last frame's pose), when the model
+  // has them: a track at one is the shoulder's bump, not a hand.
+  bool has_shoulders = false;
+  std::array<Eigen::Vector3d, 2> shoulders{};
 };
 
 class TrackClassifier {

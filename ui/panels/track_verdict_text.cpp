@@ -37,6 +37,7 @@ std::string reasonText(const RoleCheck& c) {
     case R::NotBelowTorso: return format("not beneath the torso: %.2f m below it, needs %.2f", v, l);
     case R::WrongSide: return format("wrong side: %.2f m to the person's %s", v < 0 ? -v : v, v < 0 ? "left" : "right");
     case R::NearCentre: return format("%.2f m from the centre along the body, needs %.2f", v, l);
+    case R::AtShoulder: return format("a shoulder's bump: %.2f m from a fitted shoulder, needs %.2f", v, l);
     case R::TooSlow: return format("too still: summed speed %.3f, needs %.3f", v, l);
     case R::TooSlowNow: return format("too slow now: %.3f m/frame, needs %.3f", v, l);
     case R::Kept: return "kept (a label stays until its track is lost)";
