@@ -147,6 +147,10 @@ TEST(PoseMinimisers, ATargetFreeBehindHoldsOnlyFromTheFront) {
   EXPECT_TRUE(t.offset({0.1, 0, 2.3}).isApprox(Eigen::Vector3d(0.1, 0, 0)));
   t.free_behind = false;
   EXPECT_TRUE(t.offset({0, 0, 2.3}).isApprox(Eigen::Vector3d(0, 0, 0.3)));
+  // Off the axis: free along the camera ray, not along z.
+  JointTarget side{.active = true, .point = {1.5, 0, 2}, .weight = 1, .free_behind = true};
+  EXPECT_NEAR(side.offset({1.5 * 1.2, 0, 2 * 1.2}).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(side.offset({1.5, 0, 2.5}).norm(), 0.3, 1e-12);  // 0.5 deeper: 0.4 along the ray, 0.3 across
 }
 
 TEST(PoseMinimisers, CcdConvergesOnAKnownPose) {
@@ -617,6 +621,15 @@ EvalSummary scoreClip(const std::string& clip, const ParamSet& params = {}, std:
   return scorer.summary();
 }
 
+// The two hands' scores on `clip` over frames first..last (scoreClip).
+std::vector<JointScore> handScores(const std::string& clip, const ParamSet& params, std::int64_t first,
+                                   std::int64_t last) {
+  std::vector<JointScore> hands;
+  for (const JointScore& j : scoreClip(clip, params, first, last).joints)
+    if (j.name == "left_hand" || j.name == "right_hand") hands.push_back(j);
+  return hands;
+}
+
 // After the arms uncross (synthetic:cross_arms from frame 215 on, arms hanging):
 // both hands on their own side again. Before the hand-over the right hand
 // was 54 cm off and the left 64 cm.
@@ -637,8 +650,7 @@ TEST(SkeletonFitting, HandsAreTheirOwnAgainAfterUncrossing) {
 // change tracks, and once the tracks are lost the hands' extrapolator keeps
 // them on the crossed forearms.
 TEST(SkeletonFitting, CrossedHandsKeepTheirLabelsThroughTheCrossing) {
-  for (const auto& j : scoreClip("cross_arms", {}, 130, 190).joints) {
-    if (j.name != "left_hand" && j.name != "right_hand") continue;
+  for (const JointScore& j : handScores("cross_arms", {}, 130, 190)) {
     SCOPED_TRACE(j.name);
     EXPECT_GT(j.visible, 50);
     EXPECT_GT(j.within10(), 0.9);
@@ -653,8 +665,7 @@ TEST(SkeletonFitting, CrossedHandsKeepTheirLabelsThroughTheCrossing) {
 TEST(SkeletonFitting, CrossedHandsDoNotGoToTheShoulders) {
   ParamSet params;
   params.synthetic.height = 1.90;
-  for (const auto& j : scoreClip("cross_arms", params, 140, 190).joints) {
-    if (j.name != "left_hand" && j.name != "right_hand") continue;
+  for (const JointScore& j : handScores("cross_arms", params, 140, 190)) {
     SCOPED_TRACE(j.name);
     EXPECT_GT(j.visible, 40);
     EXPECT_LT(j.meanError(), 0.3);
@@ -667,8 +678,7 @@ TEST(SkeletonFitting, CrossedHandsDoNotGoToTheShoulders) {
 // front) scored lower in six frames, each hand then 30 cm off. A fit that has
 // not turned side-on since it last faced the camera has not turned round.
 TEST(SkeletonFitting, ReachingTowardTheCameraTheHandsKeepTheirSides) {
-  for (const auto& j : scoreClip("reach_forward", {}, 100, 210).joints) {
-    if (j.name != "left_hand" && j.name != "right_hand") continue;
+  for (const JointScore& j : handScores("reach_forward", {}, 100, 210)) {
     SCOPED_TRACE(j.name);
     EXPECT_GT(j.visible, 100);
     EXPECT_EQ(j.within10(), 1.0);
@@ -684,8 +694,7 @@ TEST(SkeletonFitting, ReachingTowardTheCameraTheHandsKeepTheirSides) {
 TEST(SkeletonFitting, TurningOnTheSpotTheHandsKeepTheirSides) {
   ParamSet params;
   params.synthetic.height = 1.80;
-  for (const auto& j : scoreClip("turn", params, 128, 240).joints) {
-    if (j.name != "left_hand" && j.name != "right_hand") continue;
+  for (const JointScore& j : handScores("turn", params, 128, 240)) {
     SCOPED_TRACE(j.name);
     EXPECT_GT(j.visible, 60);
     EXPECT_GT(j.within10(), 0.5);

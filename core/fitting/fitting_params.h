@@ -96,7 +96,8 @@ struct FittingParams {
        .min = 0.0, .max = 0.95, .step = 0.05},
       &joint_smoothing);
     v({.key = "fitting.heading_from_walk", .label = "Heading from walking",
-       .doc = "A person walking (torso faster than 0.36 m/s across the floor) is taken to face where "
+       .doc = "A person walking (torso and the body's points both faster than 0.36 m/s across the floor) "
+              "is taken to face where "
               "they go: the torso's yaw is drawn toward the direction of travel, and hands are told "
               "left from right across the turned body. Depth alone cannot tell a side-on person's "
               "facing; off, the yaw follows the data only (a person side-stepping while facing the "

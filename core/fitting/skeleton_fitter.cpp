@@ -117,11 +117,7 @@ void SkeletonFitter::setParams(const Params& params) {
     yaw_dof_ = -1;
     for (int i = 0; i < kinematics_->sizeIndex() && yaw_dof_ < 0; ++i)
       if (kinematics_->dofJoint(i) == 0 && kinematics_->dof(i).kind == DofKind::RotateY) yaw_dof_ = i;
-    shoulder_joints_ = {-1, -1};
-    for (std::size_t j = 0; j < model.joints.size(); ++j) {
-      if (model.joints[j].name == "left_shoulder") shoulder_joints_[0] = static_cast<int>(j);
-      if (model.joints[j].name == "right_shoulder") shoulder_joints_[1] = static_cast<int>(j);
-    }
+    shoulder_joints_ = {model.find("left_shoulder"), model.find("right_shoulder")};
     unfitted_joints_.clear();
     std::vector<int> output_index(model.joints.size(), -1);
     for (std::size_t j = 0; j < model.joints.size(); ++j) {
@@ -318,9 +314,9 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   }
   if (state_.engaged && in.segment.user_id != state_.user_id) state_ = {};
   // A state restored from another model (the skeleton changed while paused)
-  // has a pose of another length, or, waiting, labels of roles this model
-  // lacks: start again.
-  if (state_.engaged && state_.pose.size() != kinematics_->size()) state_ = {};
+  // means nothing here (lower and simple even have poses of one length),
+  // nor, waiting, do labels of roles this model lacks: start again.
+  if (state_.engaged && (state_.model != model_ || state_.pose.size() != kinematics_->size())) state_ = {};
   if (!state_.engaged && std::any_of(state_.labels.begin(), state_.labels.end(), [&](const auto& l) {
         return std::find(roles_.begin(), roles_.end(), l.second) == roles_.end();
       }))
@@ -354,6 +350,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
       return;
     }
     state_.engaged = true;
+    state_.model = model_;
     state_.pose = kin.restPose(behindSurface(in.features.torso, 0.1), 1.0);
     first = true;
   }
@@ -365,7 +362,8 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   // Last frame's shoulders, where the fit had them and faced the camera:
   // turning, a shoulder fitted 20-30 cm off refused the hand beside it
   // (synthetic:walk at 1.60 m, frame 140, the hands then swapped).
-  if (state_.shoulders_tracked && (yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw)) {
+  if (state_.shoulders_tracked && shoulder_joints_[0] >= 0 && shoulder_joints_[1] >= 0 &&
+      (yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw)) {
     kin.forward(state_.pose, posed_);
     cues.has_shoulders = true;
     cues.shoulders = {posed_.position[shoulder_joints_[0]], posed_.position[shoulder_joints_[1]]};
@@ -527,6 +525,8 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
     const Eigen::Vector2f px = in.camera.project(position);
     sj.pixel = {px.x(), px.y()};
     const JointTarget& t = targets[j];
+    // The raw distance, free_behind or not: a shoulder hidden 10 cm or more
+    // behind its surface is not seen there, so it is inferred.
     const double d = t.active ? ((t.at_tip ? posed.tip[j] : posed.position[j]) - t.point).norm() : 1.0;
     switch (evidence_[j]) {
       case Evidence::Measured:

@@ -30,6 +30,7 @@
 namespace opensf {
 
 struct FitterState {
+  const SkeletonModel* model = nullptr;  // the model it was fitted with
   bool engaged = false;
   int user_id = 0;        // the segment's user the skeleton belongs to
   PoseVector pose;        // last frame's fitted pose
@@ -80,8 +81,9 @@ class SkeletonFitter {
   static constexpr int kFirstFrameRounds = 10;
   // CCD sweeps within one round, at most (each sweep: every chain once).
   static constexpr int kMaxCcdSweeps = 12;
-  // Walking faster than this (metres per frame, 0.36 m/s at 30 fps) turns
-  // the torso toward the direction of travel (fitting.heading_from_walk).
+  // The torso point and the mean of the user's points both walking faster
+  // than this (metres per frame, 0.36 m/s at 30 fps) turn the torso toward
+  // the direction of travel (fitting.heading_from_walk).
   static constexpr double kWalkingSpeed = 0.012;
   // The root yaw's window turns round (the back to the camera) when the
   // body walks within kWalkingAway degrees of straight away from the camera

@@ -57,6 +57,7 @@ enum class VerdictReason : std::uint8_t {
   Extrapolated,      // not measured this frame
   Protrusion,        // on a protrusion's tip (a part in front of the body): a hand only, where no extremum qualifies
   WaitsForHead,      // hands wait for the head
+  AtShoulder,        // hand: value: metres from the fitted shoulder nearest, limit: the least (scaled)
   TooYoung,          // value: age, limit: the role's min lifetime (frames)
   TooFast,           // head: value: mean speed, limit: the max (m/frame)
   NotAboveTorso,     // head: value: height above the torso (m), limit: the least it needs
@@ -65,7 +66,6 @@ enum class VerdictReason : std::uint8_t {
   NotBelowTorso,     // foot: value: metres below the torso, limit: the tolerance
   WrongSide,         // value: metres toward the person's right across the body (<0: left)
   NearCentre,        // geometric rule: value: geodesic distance (m), limit: the minimum (scaled)
-  AtShoulder,        // hand: value: metres from the fitted shoulder nearest, limit: the least (scaled)
   TooSlow,           // motion rule: value: summed speed, limit: the minimum
   TooSlowNow,        // end, motion rule: value: speed, limit: the minimum (m/frame)
   Outranked,         // qualified, another track (other) ranked first; value: this one's, limit: the winner's

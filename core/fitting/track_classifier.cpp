@@ -67,9 +67,11 @@ constexpr double kClearlyFarther = 0.25;
 // A hand label's track this far below the hands' height limit (metres,
 // reference size) is on a foot.
 constexpr double kClearlyBelow = 0.2;
-// A hand track this near a fitted shoulder (metres, reference size) is the
-// shoulder's bump: a hand is a forearm or more from its shoulder unless the
-// elbow folds it onto the shoulder.
+// A hand track this near either fitted shoulder (metres, reference size) is
+// the shoulder's bump: a hand is a forearm or more from its own shoulder
+// unless the elbow folds it there. A hand laid on the other shoulder (arms
+// folded high, a hug) is refused too; no clip has that pose, so its cost is
+// not measured.
 constexpr double kAtShoulder = 0.13;
 // A foot this far across the body (metres, reference size) is on the wrong
 // side: feet stand nearer the midline than hands hang.
