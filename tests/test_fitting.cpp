@@ -7,6 +7,7 @@
 #include <limits>
 #include <set>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "core/eval/joint_scoring.h"
@@ -252,6 +253,55 @@ TEST(PoseMinimisers, SizePriorDrawsTheSizeTowardTheReference) {
   Eigen::VectorXd residuals;
   problem.residuals(ccd, residuals);
   EXPECT_NEAR(residuals.squaredNorm(), problem.energy(ccd), 1e-12);
+}
+
+// Levenberg-Marquardt reads a free-behind target as the energy does (its
+// residuals are the target's offset): a joint behind the point along the
+// camera ray costs nothing and is left there, one in front is pulled back to
+// the point, one behind but beside the ray is pulled onto the ray, not in
+// front of the point (LM's scaled steps may slide it along the ray, where it
+// is free). The torso (the root, placed by its free translation) carries the
+// one target.
+TEST(PoseMinimisers, LevenbergMarquardtHoldsAFreeBehindTargetOnlyFromTheFront) {
+  SkeletonKinematics kin(skeletonModel("upper"));
+  const int torso = kin.model().find("torso");
+  const Eigen::Vector3d point(0.3, -0.2, 2.2);  // off the optical axis: the ray is not z
+  const Eigen::Vector3d ray = point.normalized();
+  const Eigen::Vector3d across = ray.cross(Eigen::Vector3d::UnitY()).normalized();
+  const double behind = 1.15, in_front = 0.85;  // of the point's distance from the camera
+  struct Fit {
+    double start_residual;  // the residual vector's norm at the start
+    Eigen::Vector3d torso;  // after LM
+  };
+  const auto fitFrom = [&](const Eigen::Vector3d& start, bool free_behind) {
+    PoseVector pose = kin.restPose(start);        // the torso stands at the root's translation
+    PoseProblem problem = priorsOnly(kin, pose);  // every prior is 0 at the start
+    problem.targets[torso] = {.active = true, .point = point, .weight = 1, .free_behind = free_behind};
+    Eigen::VectorXd residuals;
+    problem.residuals(pose, residuals);
+    minimiseLm(problem, pose, 2000);
+    PosedJoints posed;
+    kin.forward(pose, posed);
+    return Fit{residuals.norm(), posed.position[torso]};
+  };
+
+  const Fit from_behind = fitFrom(behind * point, true);
+  EXPECT_NEAR(from_behind.start_residual, 0.0, 1e-12);
+  EXPECT_NEAR((from_behind.torso - behind * point).norm(), 0.0, 1e-9);  // not pulled forward
+  // The same start held by an ordinary target is pulled to the point: it is
+  // the free-behind that leaves the joint where it is.
+  const Fit held = fitFrom(behind * point, false);
+  EXPECT_NEAR(held.start_residual, (behind - 1) * point.norm(), 1e-9);
+  EXPECT_NEAR((held.torso - point).norm(), 0.0, 1e-3);
+
+  const Fit from_front = fitFrom(in_front * point, true);
+  EXPECT_NEAR(from_front.start_residual, (1 - in_front) * point.norm(), 1e-9);
+  EXPECT_NEAR((from_front.torso - point).norm(), 0.0, 1e-3);  // pulled back to the point
+
+  const Fit from_beside = fitFrom(behind * point + 0.1 * across, true);
+  EXPECT_NEAR(from_beside.start_residual, 0.1, 1e-9);  // only the sideways part costs
+  EXPECT_NEAR((from_beside.torso - from_beside.torso.dot(ray) * ray).norm(), 0.0, 1e-3);  // onto the ray
+  EXPECT_GE(from_beside.torso.dot(ray), point.norm() - 1e-3);                              // still behind the point
 }
 
 // A synthetic person who stands still from frame 1 (no walk in).
