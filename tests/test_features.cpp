@@ -226,9 +226,8 @@ TEST(Features, TheMapsBodyCellsGiveTheWholeGridsPatchesAndFeatures) {
   // features must be those of the whole grid (cells not known), byte for byte.
   OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
   const auto camera = CameraIntrinsics::kinectV1(640, 480);
-  Segmenter segmenter{Segmenter::Params{}};
   UserSegment segment;
-  segmenter.process(cv::Mat1w(480, 640, std::uint16_t{0}), camera, segment);  // background-removed frames
+  Segmenter segmenter = test::segmenterWithEmptyBackground(camera, segment);
   GeodesicMapper mapper;
   FeatureDetector boxed_detector, whole_detector;
   GeodesicMap map;

@@ -156,9 +156,8 @@ TEST(Geodesic, TheUsersBoxGivesTheWholeMasksMap) {
                            "depth-data-1070905432.png", "depth-data-1166565565.png", "depth-data-1399145206.png"}) {
     SCOPED_TRACE(name);
     const cv::Mat1w depth = readDepthPng(dir / name);
-    Segmenter segmenter{Segmenter::Params{}};
     UserSegment segment;
-    segmenter.process(cv::Mat1w(depth.size(), std::uint16_t{0}), camera, segment);  // background-removed frames
+    Segmenter segmenter = test::segmenterWithEmptyBackground(camera, segment);
     segmenter.process(depth, camera, segment);
     with_user += segment.user_id != 0;
     GeodesicMapper mapper;
@@ -178,9 +177,8 @@ TEST(Geodesic, AReusedOutputGivesAFreshOnesMap) {
   // the mapper (it did not write the output) and another output in between.
   OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
   const auto camera = CameraIntrinsics::kinectV1(640, 480);
-  Segmenter segmenter{Segmenter::Params{}};
   UserSegment segment;
-  segmenter.process(cv::Mat1w(480, 640, std::uint16_t{0}), camera, segment);  // background-removed frames
+  Segmenter segmenter = test::segmenterWithEmptyBackground(camera, segment);
   GeodesicMapper mapper;
   GeodesicMap reused, other;
   int compared = 0;

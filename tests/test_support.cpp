@@ -35,6 +35,12 @@ cv::Mat1w boxDepth(int width, int height, std::uint16_t background_mm, cv::Rect 
   return depth;
 }
 
+Segmenter segmenterWithEmptyBackground(const CameraIntrinsics& camera, UserSegment& segment) {
+  Segmenter segmenter{Segmenter::Params{}};
+  segmenter.process(cv::Mat1w(camera.height, camera.width, std::uint16_t{0}), camera, segment);
+  return segmenter;
+}
+
 void runPipeline(const std::string& source, const ParamSet& params,
                  const std::function<bool(const FrameResult&)>& after_frame) {
   auto input = openSource(source, params);

@@ -8,8 +8,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "core/camera/intrinsics.h"
 #include "core/pipeline/frame_result.h"
 #include "core/pipeline/param_set.h"
+#include "core/segmentation/segmenter.h"
 
 namespace opensf::test {
 
@@ -32,6 +34,12 @@ std::filesystem::path realDataDir(const std::string& sub);
 
 // A depth image (mm) with a constant background and a box of `box_mm` depth.
 cv::Mat1w boxDepth(int width, int height, std::uint16_t background_mm, cv::Rect box, std::uint16_t box_mm);
+
+// A segmenter (default parameters) for the real frames, which are
+// background-removed: it has seen an all-zero frame of the camera's size as
+// the background, so every valid pixel of the next frame is foreground.
+// `segment` is that first frame's output.
+Segmenter segmenterWithEmptyBackground(const CameraIntrinsics& camera, UserSegment& segment);
 
 // Opens `source` with `params` and runs the whole pipeline on it, frame by
 // frame, calling `after_frame` with each result until it returns false or
