@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -220,6 +221,20 @@ void render(const cv::Mat1w& depth, const FrameResult& r, const FrameTruth& trut
   cv::imwrite(path.string(), image);
 }
 
+// The detector's output on a map's cells (boxed) is the whole grid's, byte for byte.
+void expectSameFeatures(const FeatureSet& whole, const FeatureSet& boxed) {
+  ASSERT_EQ(boxed.patches.size(), whole.patches.size());
+  EXPECT_EQ(cv::countNonZero(boxed.patches != whole.patches), 0);
+  EXPECT_EQ(boxed.patch_count, whole.patch_count);
+  EXPECT_EQ(boxed.tip_patches, whole.tip_patches);
+  ASSERT_EQ(boxed.points.size(), whole.points.size());
+  for (std::size_t k = 0; k < whole.points.size(); ++k) {
+    EXPECT_EQ(boxed.points[k].working, whole.points[k].working);
+    EXPECT_EQ(boxed.points[k].geodesic, whole.points[k].geodesic);
+  }
+  EXPECT_EQ(boxed.paths, whole.paths);
+}
+
 TEST(Features, TheMapsBodyCellsGiveTheWholeGridsPatchesAndFeatures) {
   // The detector smooths, bands and scans only the map's cells that may be
   // on the body (GeodesicMap::cells, plus a margin): the patches and the
@@ -245,18 +260,69 @@ TEST(Features, TheMapsBodyCellsGiveTheWholeGridsPatchesAndFeatures) {
     map.cells = {};
     whole_detector.process(map, whole);
     ++compared;
-    ASSERT_EQ(boxed.patches.size(), whole.patches.size());
-    EXPECT_EQ(cv::countNonZero(boxed.patches != whole.patches), 0);
-    EXPECT_EQ(boxed.patch_count, whole.patch_count);
-    EXPECT_EQ(boxed.tip_patches, whole.tip_patches);
-    ASSERT_EQ(boxed.points.size(), whole.points.size());
-    for (std::size_t k = 0; k < whole.points.size(); ++k) {
-      EXPECT_EQ(boxed.points[k].working, whole.points[k].working);
-      EXPECT_EQ(boxed.points[k].geodesic, whole.points[k].geodesic);
-    }
-    EXPECT_EQ(boxed.paths, whole.paths);
+    expectSameFeatures(whole, boxed);
   }
   EXPECT_GE(compared, 5);
+}
+
+// Without the real frames: users at the image's edges. The map's cells stop
+// at the grid's edge however far the box reaches (the mapper is told a box
+// past the image's edges once), they hold every body cell, and the detector's
+// one-cell margin round them, clipped to the grid, gives the whole grid's
+// patches and features; with the border margin 0 the features at the edge
+// count too.
+TEST(Features, ABoxAtTheImagesEdgeKeepsItsCellsInTheGridAndGivesTheWholeGridsFeatures) {
+  struct Case {
+    const char* name;
+    cv::Size image;
+    std::vector<cv::Rect> body;  // 2 m deep
+    cv::Rect told_box;           // empty: the mask's bounding box
+    cv::Rect cells;              // expected (working cells)
+  };
+  const Case cases[] = {
+      {"left and top", {160, 120}, {{0, 30, 70, 10}, {25, 0, 10, 75}}, {}, {0, 0, 70, 75}},
+      {"right and bottom", {160, 120}, {{90, 80, 70, 10}, {125, 45, 10, 75}}, {}, {90, 45, 70, 75}},
+      {"edge to edge", {160, 120}, {{0, 55, 160, 10}, {75, 0, 10, 120}}, {}, {0, 0, 160, 120}},
+      {"a box past the left and top", {160, 120}, {{0, 30, 70, 10}, {25, 0, 10, 75}}, {-8, -8, 78, 83}, {0, 0, 70, 75}},
+      // Working step 2 on 322 columns: 161 cells, the last one pixel 320's.
+      {"right and bottom, every other pixel", {322, 240}, {{180, 160, 142, 20}, {250, 90, 20, 150}}, {},
+       {90, 45, 71, 75}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    cv::Mat1w depth(c.image, std::uint16_t{0});
+    for (const cv::Rect& part : c.body) depth(part).setTo(2000);
+    const cv::Mat1b mask = depth > 0;
+    const cv::Rect box = c.told_box.empty() ? cv::boundingRect(mask) : c.told_box;
+    const cv::Moments m = cv::moments(mask, true);
+    const cv::Point2f centroid(static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00));
+    const auto camera = CameraIntrinsics::kinectV1(c.image.width, c.image.height);
+    GeodesicMap map;
+    GeodesicMapper().process(depth, mask, box, centroid, camera, map);  // working width 160
+    ASSERT_TRUE(map.valid());
+    EXPECT_EQ(map.cells, c.cells);
+    EXPECT_EQ(map.cells & cv::Rect(0, 0, map.width, map.height), map.cells);
+    for (int y = 0; y < map.height; ++y)
+      for (int x = 0; x < map.width; ++x)
+        if (mask(y * map.step, x * map.step)) {
+          EXPECT_TRUE(map.cells.contains({x, y})) << "body cell " << x << ", " << y;
+        }
+    for (const int border_margin : {FeatureParams{}.border_margin, 0}) {
+      SCOPED_TRACE(border_margin);
+      FeatureParams params;
+      params.border_margin = border_margin;
+      params.iso_patch_resizing = {map.width, map.height};  // the detector reads the cells only at the grid's size
+      FeatureSet boxed, whole;
+      FeatureDetector(params).process(map, boxed);
+      GeodesicMap whole_grid = map;
+      whole_grid.cells = {};
+      FeatureDetector(params).process(whole_grid, whole);
+      if (border_margin == 0) {
+        EXPECT_FALSE(whole.points.empty());  // the default margin may drop every end at the edge
+      }
+      expectSameFeatures(whole, boxed);
+    }
+  }
 }
 
 TEST(Features, RealFramesHaveHeadAndBothHands) {
