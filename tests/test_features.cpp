@@ -378,7 +378,11 @@ TEST(Features, TwoPeopleFrameDoesNotBreak) {
   frame.depth = depth;
   pipeline.process(frame, r);
   EXPECT_GT(r.segment.user_pixels, 10000);
-  EXPECT_GE(r.features.points.size(), 3u);
+  // The person behind (1.8-1.9 m) overlaps the front one (1.2-1.3 m, a hand
+  // raised at 0.9 m) in the image and shares the mask, but no bridge reaches
+  // that far: the features are the front person's head and hand, none behind.
+  EXPECT_GE(r.features.points.size(), 2u);
+  for (const FeaturePoint& f : r.features.points) EXPECT_LT(f.position.z(), 1.6f) << "a feature on the person behind";
 }
 
 }  // namespace

@@ -81,6 +81,23 @@ TEST(Geodesic, DepthStepCutsALimbOffAsAnIsland) {
   EXPECT_GT(bridged.distanceAt(45, 60), bridged.distanceAt(60, 60) + 0.29f);
 }
 
+TEST(Geodesic, APersonAStepBehindIsNotBridged) {
+  // The mask can hold a second person where the two overlap in the image
+  // (synthetic:demo with synthetic.second_person): a part more than
+  // kMaxBridgeBehind (0.4 m) behind the body stays an island, while one
+  // 0.35 m behind, or as far in front (a foot kicked at the camera), bridges.
+  cv::Mat1w d = plus();
+  d(cv::Rect(40, 55, 20, 10)).setTo(2900);  // the arm's end 0.9 m behind: someone else
+  const GeodesicMap map = run(d);
+  EXPECT_EQ(map.island_pixels, 200);
+  EXPECT_LT(map.distanceAt(45, 60), 0);
+  EXPECT_GE(map.distanceAt(70, 60), 0);
+  d(cv::Rect(40, 55, 20, 10)).setTo(2350);  // 0.35 m behind: within reach, bridged
+  EXPECT_GE(run(d).distanceAt(45, 60), 0);
+  d(cv::Rect(40, 55, 20, 10)).setTo(1100);  // 0.9 m in front: bridged
+  EXPECT_GE(run(d).distanceAt(45, 60), 0);
+}
+
 TEST(Geodesic, CentroidOffTheBodyStartsAtTheNearestBodyPixel) {
   // A ring: its centroid is in the hole (the 2012 code left the map empty).
   cv::Mat1w d(kH, kW, std::uint16_t{0});

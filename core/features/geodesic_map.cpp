@@ -17,6 +17,14 @@ namespace {
 constexpr float kBucketWidth = 0.001f;  // metres per bucket (Dial queue)
 constexpr int kBridgeReach = 24;          // input pixels an island may be from the body
 constexpr std::size_t kMinIsland = 8;     // smaller islands are noise, not body parts
+// Metres, at most, that an island lies behind the body where it is nearest
+// it: a part cut off by a depth step behind the body (the far arm side-on)
+// is nearer. A second person a step behind, merged into the user's mask where
+// the two overlap in the image, is not, and bridged they took a hand label
+// (synthetic:demo with synthetic.second_person, frames 551-561: the torso
+// 40-50 cm off). In front there is no such limit: a foot kicked at the camera
+// hides its shin and lies 0.5 m before the knee (synthetic:demo, frame 810).
+constexpr float kMaxBridgeBehind = 0.4f;
 
 // The bucket of a distance (through int: a float to size_t conversion costs
 // a compare and a branch).
@@ -410,6 +418,7 @@ void GeodesicMapper::bridgeIslands(GeodesicMap& out) {
           }
         }
         if (best_a < 0) continue;
+        if (pts[best_a][2] - pts[best_b][2] > kMaxBridgeBehind) continue;  // a person behind, not a part of this one
         dist[best_a] = dist[best_b] + std::sqrt(best);
         pred[best_a] = best_b;
         seeds_.push_back(best_a);
