@@ -13,6 +13,7 @@ add_custom_command(OUTPUT ${OPENSF_EMBEDDED_MOTIONS}
 
 add_library(opensf_core STATIC
   util/file_util.cpp
+  util/square_morphology.cpp
   params/param_table.cpp
   params/preset.cpp
   params/param_docs.cpp

@@ -15,6 +15,7 @@ add_executable(opensf_tests
   test_contours.cpp
   test_geodesic.cpp
   test_features.cpp
+  test_square_morphology.cpp
   test_tracker.cpp
   test_session.cpp
   test_session_state.cpp
