@@ -98,5 +98,23 @@ TEST(SteadyState, SyntheticClipAllocatesNothing) {
   expectNoAllocations(counts);
 }
 
+// features.protrusions adds a closing on the working grid per frame (its
+// own running max/min: cv::dilate/erode allocate on every call).
+TEST(SteadyState, ProtrusionsAllocateNothing) {
+  OPENSF_REQUIRE_COUNTING();
+  ParamSet params;
+  params.features.protrusions = true;
+  const auto source = openSource("synthetic:cross_arms", params);
+  std::vector<cv::Mat1w> frames;
+  Frame frame;
+  while (source->read(frame)) frames.push_back(frame.depth.clone());
+  ASSERT_GT(frames.size(), 100u);
+  cli::StageAllocations stages(params, source->info().intrinsics);
+  int with_user = 0;
+  const auto counts = countSteadyState(stages, frames, 1, 2, &with_user);
+  EXPECT_GT(with_user, 100);
+  expectNoAllocations(counts);
+}
+
 }  // namespace
 }  // namespace opensf

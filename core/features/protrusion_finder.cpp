@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
+#include "core/util/mat_fill.h"
 
 namespace opensf {
 namespace {
@@ -45,7 +45,6 @@ void ProtrusionFinder::find(const GeodesicMap& map, const FeatureParams& params,
   if (focal <= 0 || torso_z <= 0) return;
   // The window in cells at the torso's depth (odd, so it is centred).
   const int half = std::clamp(static_cast<int>(std::lround(0.5 * params.protrusion_window * focal / torso_z)), 1, 31);
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {2 * half + 1, 2 * half + 1});
 
   // Depth of the reached body cells (islands left unreached are no body here).
   depth_.create(h, w);
@@ -56,13 +55,13 @@ void ProtrusionFinder::find(const GeodesicMap& map, const FeatureParams& params,
   // Closing: the farthest body depth around each cell (off the body is 0,
   // never the farthest), then the nearest of those (a cell with no body
   // around has no surface: far, never the nearest).
-  cv::dilate(depth_, dilated_, kernel, {-1, -1}, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  morphology_.dilate(depth_, dilated_, half, 0.0f);
   for (int y = 0; y < h; ++y) {
     float* row = dilated_.ptr<float>(y);
     for (int x = 0; x < w; ++x)
       if (row[x] <= 0) row[x] = kFar;
   }
-  cv::erode(dilated_, surface_, kernel, {-1, -1}, 1, cv::BORDER_CONSTANT, cv::Scalar(kFar));
+  morphology_.erode(dilated_, surface_, half, kFar);
   protrusion_.create(h, w);
   for (int y = 0; y < h; ++y) {
     const float* z = depth_.ptr<float>(y);
@@ -76,7 +75,7 @@ void ProtrusionFinder::find(const GeodesicMap& map, const FeatureParams& params,
   const auto margin = static_cast<float>(params.protrusion_margin);
   const auto min_geodesic = static_cast<float>(params.protrusion_min_geodesic);
   component_.create(h, w);
-  component_.setTo(-1);
+  fillMat(component_, -1);
   candidates_.clear();
   int label = 0;
   for (int y0 = 0; y0 < h; ++y0)

@@ -18,6 +18,7 @@
 
 #include "core/features/feature_params.h"
 #include "core/features/geodesic_map.h"
+#include "core/util/square_morphology.h"
 
 namespace opensf {
 
@@ -34,6 +35,7 @@ class ProtrusionFinder {
 
  private:
   cv::Mat1f depth_;      // working grid, metres; 0 off the body
+  SquareMorphology morphology_;  // the closing's passes, on its own buffers
   cv::Mat1f dilated_;
   cv::Mat1f surface_;
   cv::Mat1f protrusion_;
