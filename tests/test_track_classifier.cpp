@@ -2,6 +2,7 @@
 // or misses a role, the verdict names the check and the numbers it compared,
 // and recording the verdicts changes no decision.
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -454,6 +455,37 @@ TEST(ProtrusionTips, NeverTheHeadAndAHandOnlyWhereNoExtremumQualifies) {
   const Classified with = classify(classifier(), "upper", {bump, chest_hand, head, free_hand}, features);
   EXPECT_EQ(roleOf(with.labels, 4), Role::RightHand);
   EXPECT_EQ(with.check(2, Role::RightHand).reason, R::Protrusion);
+}
+
+// Turned side-on, the near shoulder and upper arm stand out in front of the
+// chest: a protrusion's tip is a hand candidate only while the body faces
+// the camera within 45 degrees.
+TEST(ProtrusionTips, AHandOnlyFacingTheCamera) {
+  FeatureSet features = torsoOnly();
+  features.points.resize(2);
+  features.points[0].source = FeatureSource::Protrusion;
+  Track chest_hand = track(2, {-0.1f, -0.1f, -0.2f}, 20, 0.5f);  // on the person's right turned either way
+  chest_hand.feature = 0;
+  Track head = track(3, {0.1f, -0.7f, 0.1f}, 20, 0.9f);
+  head.feature = 1;
+  const std::vector<FeatureRole> roles = skeletonModel("upper").roles();
+  const auto turned = [](double degrees) {
+    const double yaw = degrees * std::numbers::pi / 180;
+    return Eigen::Vector3d(-std::sin(yaw), 0, -std::cos(yaw));
+  };
+  for (const double yaw : {-30.0, -60.0}) {
+    SCOPED_TRACE(yaw);
+    TrackLabels labels;
+    std::vector<TrackVerdict> verdicts;
+    classifier().classify(roles, features, {chest_hand, head}, 1.0, turned(yaw), labels, &verdicts);
+    EXPECT_EQ(roleOf(labels, 3), Role::Head);
+    if (yaw > -45) {
+      EXPECT_EQ(roleOf(labels, 2), Role::RightHand);
+    } else {
+      EXPECT_FALSE(hasRole(labels, Role::RightHand));
+      EXPECT_EQ(verdicts[0].checks[static_cast<std::size_t>(Role::RightHand)].reason, R::Protrusion);
+    }
+  }
 }
 
 // Crossed hands (hand_crossing.h) belong across the body: the side checks

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -73,6 +74,11 @@ constexpr double kClearlyBelow = 0.2;
 // folded high, a hug) is refused too; no clip has that pose, so its cost is
 // not measured.
 constexpr double kAtShoulder = 0.13;
+// A protrusion's tip is a hand candidate only while the body faces the
+// camera within this angle (degrees): turned further, the near shoulder and
+// upper arm stand out in front of the chest (synthetic:turn at 1.70 m: the
+// near hand's label went to one at -50 degrees).
+constexpr double kProtrusionHandYaw = 45;
 // A foot this far across the body (metres, reference size) is on the wrong
 // side: feet stand nearer the midline than hands hang.
 constexpr double kFootClearlyAcross = 0.06;
@@ -380,8 +386,10 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     }
     const Track* best = nullptr;
     // Extrema first (a protrusion's tip records its verdict); protrusions'
-    // tips only where no extremum qualifies.
+    // tips only where no extremum qualifies, and only facing the camera.
+    const bool protrusion_hands = facing.z() < -std::cos(kProtrusionHandYaw * std::numbers::pi / 180);
     for (const bool protrusions : {false, true}) {
+      if (protrusions && !protrusion_hands) break;
       for (const auto& t : tracks) {
         if ((protrusions && !onProtrusion(t)) || !handCandidate(role, t, why, protrusions)) continue;
         why.qualified(t, role, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);

@@ -25,7 +25,7 @@ std::string reasonText(const RoleCheck& c) {
     case R::NoTorso: return "no torso this frame";
     case R::LabelledOther: return "holds another role";
     case R::Extrapolated: return "extrapolated (no feature this frame)";
-    case R::Protrusion: return "a protrusion's tip: a hand only, and only where no extremum qualifies";
+    case R::Protrusion: return "a protrusion's tip: a hand only, where no extremum qualifies and facing the camera";
     case R::WaitsForHead:
       if (l > 0) return format("hands wait for the head (a young one: %.0f of %.0f frames)", v, l);
       return "hands wait for the head";
