@@ -82,11 +82,9 @@ TEST(SteadyState, RealFramesAllocateNothing) {
   }
 }
 
-TEST(SteadyState, SyntheticClipAllocatesNothing) {
-  OPENSF_REQUIRE_COUNTING();
-  // A clip played twice: the second pass sees no buffer size the first did not.
-  const ParamSet params;
-  const auto source = openSource("synthetic:wave_right", params);
+// A clip played twice: the second pass sees no buffer size the first did not.
+void expectClipAllocatesNothing(const std::string& clip, const ParamSet& params) {
+  const auto source = openSource(clip, params);
   std::vector<cv::Mat1w> frames;
   Frame frame;
   while (source->read(frame)) frames.push_back(frame.depth.clone());
@@ -98,22 +96,18 @@ TEST(SteadyState, SyntheticClipAllocatesNothing) {
   expectNoAllocations(counts);
 }
 
+TEST(SteadyState, SyntheticClipAllocatesNothing) {
+  OPENSF_REQUIRE_COUNTING();
+  expectClipAllocatesNothing("synthetic:wave_right", ParamSet{});
+}
+
 // features.protrusions adds a closing on the working grid per frame (its
 // own running max/min: cv::dilate/erode allocate on every call).
 TEST(SteadyState, ProtrusionsAllocateNothing) {
   OPENSF_REQUIRE_COUNTING();
   ParamSet params;
   params.features.protrusions = true;
-  const auto source = openSource("synthetic:cross_arms", params);
-  std::vector<cv::Mat1w> frames;
-  Frame frame;
-  while (source->read(frame)) frames.push_back(frame.depth.clone());
-  ASSERT_GT(frames.size(), 100u);
-  cli::StageAllocations stages(params, source->info().intrinsics);
-  int with_user = 0;
-  const auto counts = countSteadyState(stages, frames, 1, 2, &with_user);
-  EXPECT_GT(with_user, 100);
-  expectNoAllocations(counts);
+  expectClipAllocatesNothing("synthetic:cross_arms", params);
 }
 
 }  // namespace

@@ -367,7 +367,7 @@ TEST(Features, RealFramesHaveHeadAndBothHands) {
   }
 }
 
-TEST(Features, TwoPeopleFrameDoesNotBreak) {
+TEST(Features, TwoPeopleFrameHasNoFeatureOnThePersonBehind) {
   OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
   const cv::Mat1w depth = readDepthPng(dir / "depth-data-1399145206.png");
   Pipeline pipeline(ParamSet{}, CameraIntrinsics::kinectV1(depth.cols, depth.rows));
@@ -379,9 +379,12 @@ TEST(Features, TwoPeopleFrameDoesNotBreak) {
   pipeline.process(frame, r);
   EXPECT_GT(r.segment.user_pixels, 10000);
   // The person behind (1.8-1.9 m) overlaps the front one (1.2-1.3 m, a hand
-  // raised at 0.9 m) in the image and shares the mask, but no bridge reaches
-  // that far: the features are the front person's head and hand, none behind.
-  EXPECT_GE(r.features.points.size(), 2u);
+  // raised at 0.9 m) in the image and shares the mask, but no island that far
+  // behind is bridged: the features are the front person's head and hand.
+  const auto has = [&](auto&& where) { return std::any_of(r.features.points.begin(), r.features.points.end(), where); };
+  EXPECT_TRUE(has([](const FeaturePoint& f) { return f.position.z() > 1.2f && f.position.z() < 1.45f && f.position.y() < -0.25f; }))
+      << "the front person's head";
+  EXPECT_TRUE(has([](const FeaturePoint& f) { return f.position.z() < 1.0f; })) << "the raised hand";
   for (const FeaturePoint& f : r.features.points) EXPECT_LT(f.position.z(), 1.6f) << "a feature on the person behind";
 }
 

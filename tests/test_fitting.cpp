@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <limits>
 #include <set>
+#include <string_view>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -592,29 +593,23 @@ TEST(SkeletonFitting, ASecondPersonBehindDoesNotStealTheSkeleton) {
   ParamSet params;
   params.synthetic.second_person = true;
   int scored = 0, far = 0;
-  double error_sum = 0;  // every joint's, where visible and tracked or inferred
-  int errors = 0;
+  JointScorer scorer;
   test::runPipeline("synthetic:demo", params, [&](const FrameResult& r) {
     const JointTruth* torso = truthOf(r, "torso");
     if (r.skeleton.fitted && torso && torso->visible && r.index >= 100) {
       ++scored;
       far += (r.skeleton.find("torso")->position - torso->position).norm() > 0.35f;
-      for (const SkeletonJoint& j : r.skeleton.joints) {
-        const JointTruth* truth = truthOf(r, j.name);
-        if (!truth || !truth->visible || j.state == JointState::NotTracked) continue;
-        error_sum += (j.position - truth->position).norm();
-        ++errors;
-      }
+      scorer.add(r.index, r.skeleton, *r.truth);
     }
     return r.index < 699;
   });
   EXPECT_GT(scored, 400);
   EXPECT_LE(far, scored / 100);
   // Merged into the mask where the two overlap, the person behind once took
-  // a hand label through the geodesic map's bridge: 8.9 cm then, 7.0 since
-  // no island more than 0.4 m behind the body is bridged.
-  ASSERT_GT(errors, 0);
-  EXPECT_LT(100 * error_sum / errors, 8.0);
+  // a hand label through the geodesic map's bridge: the mean error over these
+  // frames was 8.9 cm then, 7.0 since no island more than 0.4 m behind the
+  // body is bridged.
+  EXPECT_LT(100 * scorer.summary().overall.meanError(), 8.0);
 }
 
 // Walking in side-on (synthetic:t_pose's entry, right side to the camera,

@@ -85,14 +85,16 @@ TEST(Geodesic, APersonAStepBehindIsNotBridged) {
   // The mask can hold a second person where the two overlap in the image
   // (synthetic:demo with synthetic.second_person): a part more than
   // kMaxBridgeBehind (0.4 m) behind the body stays an island, while one
-  // 0.35 m behind, or as far in front (a foot kicked at the camera), bridges.
+  // 0.35 m behind, or 0.9 m in front (a foot kicked at the camera), bridges.
   cv::Mat1w d = plus();
   d(cv::Rect(40, 55, 20, 10)).setTo(2900);  // the arm's end 0.9 m behind: someone else
   const GeodesicMap map = run(d);
   EXPECT_EQ(map.island_pixels, 200);
   EXPECT_LT(map.distanceAt(45, 60), 0);
   EXPECT_GE(map.distanceAt(70, 60), 0);
-  d(cv::Rect(40, 55, 20, 10)).setTo(2350);  // 0.35 m behind: within reach, bridged
+  d(cv::Rect(40, 55, 20, 10)).setTo(2450);  // 0.45 m behind: past kMaxBridgeBehind
+  EXPECT_LT(run(d).distanceAt(45, 60), 0);
+  d(cv::Rect(40, 55, 20, 10)).setTo(2350);  // 0.35 m behind: within kMaxBridgeBehind, bridged
   EXPECT_GE(run(d).distanceAt(45, 60), 0);
   d(cv::Rect(40, 55, 20, 10)).setTo(1100);  // 0.9 m in front: bridged
   EXPECT_GE(run(d).distanceAt(45, 60), 0);
@@ -232,7 +234,7 @@ TEST(Geodesic, AnOutputItDidNotWriteIsClearedOffTheBody) {
   GeodesicMap reused;
   cv::Mat1w moved(kH, kW, std::uint16_t{0});
   plus()(cv::Rect(30, 10, 100, 100)).copyTo(moved(cv::Rect(10, 15, 100, 100)));
-  moved(cv::Rect(120, 20, 20, 20)).setTo(2600);  // 0.6 m behind: an island
+  moved(cv::Rect(120, 20, 20, 20)).setTo(2300);  // 0.3 m behind: an island, bridged
   const cv::Mat1w frames[] = {plus(), moved, cv::Mat1w(kH, kW, std::uint16_t{0}), plus(2500), moved};
   for (const cv::Mat1w& depth : frames) {
     const cv::Mat1b mask = depth > 0;
@@ -254,6 +256,7 @@ TEST(Geodesic, AnOutputItDidNotWriteIsClearedOffTheBody) {
     }
   }
   EXPECT_GT(reused.island_pixels, 0);  // the last frame's block
+  EXPECT_GE(reused.distanceAt(130, 30), 0);  // bridged: its distances and predecessors were compared too
 }
 
 TEST(Geodesic, EmptyInputsGiveAnEmptyMap) {

@@ -63,12 +63,13 @@ TrackClassifier classifier(bool by_motion = false) {
 
 // Classifies with and without verdicts: the labels must agree.
 Classified classify(const TrackClassifier& c, const std::string_view model, const std::vector<Track>& tracks,
-             const FeatureSet& features = torsoOnly(), TrackLabels labels = {}, const ClassifierCues& cues = {}) {
+             const FeatureSet& features = torsoOnly(), TrackLabels labels = {}, const ClassifierCues& cues = {},
+             const Eigen::Vector3d& facing = kFacingCamera) {
   const std::vector<FeatureRole> roles = skeletonModel(model).roles();
   TrackLabels without = labels;
-  c.classify(roles, features, tracks, 1.0, kFacingCamera, without, nullptr, cues);
+  c.classify(roles, features, tracks, 1.0, facing, without, nullptr, cues);
   Classified run{std::move(labels), {}};
-  c.classify(roles, features, tracks, 1.0, kFacingCamera, run.labels, &run.verdicts, cues);
+  c.classify(roles, features, tracks, 1.0, facing, run.labels, &run.verdicts, cues);
   EXPECT_EQ(run.labels, without) << "recording the verdicts changed a decision";
   EXPECT_EQ(run.verdicts.size(), tracks.size());
   return run;
@@ -468,22 +469,19 @@ TEST(ProtrusionTips, AHandOnlyFacingTheCamera) {
   chest_hand.feature = 0;
   Track head = track(3, {0.1f, -0.7f, 0.1f}, 20, 0.9f);
   head.feature = 1;
-  const std::vector<FeatureRole> roles = skeletonModel("upper").roles();
   const auto turned = [](double degrees) {
     const double yaw = degrees * std::numbers::pi / 180;
     return Eigen::Vector3d(-std::sin(yaw), 0, -std::cos(yaw));
   };
   for (const double yaw : {-30.0, -60.0}) {
     SCOPED_TRACE(yaw);
-    TrackLabels labels;
-    std::vector<TrackVerdict> verdicts;
-    classifier().classify(roles, features, {chest_hand, head}, 1.0, turned(yaw), labels, &verdicts);
-    EXPECT_EQ(roleOf(labels, 3), Role::Head);
+    const Classified run = classify(classifier(), "upper", {chest_hand, head}, features, {}, {}, turned(yaw));
+    EXPECT_EQ(roleOf(run.labels, 3), Role::Head);
     if (yaw > -45) {
-      EXPECT_EQ(roleOf(labels, 2), Role::RightHand);
+      EXPECT_EQ(roleOf(run.labels, 2), Role::RightHand);
     } else {
-      EXPECT_FALSE(hasRole(labels, Role::RightHand));
-      EXPECT_EQ(verdicts[0].checks[static_cast<std::size_t>(Role::RightHand)].reason, R::Protrusion);
+      EXPECT_FALSE(hasRole(run.labels, Role::RightHand));
+      EXPECT_EQ(run.check(2, Role::RightHand).reason, R::Protrusion);
     }
   }
 }

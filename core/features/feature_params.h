@@ -28,7 +28,9 @@ struct GeodesicParams {
       &working_width);
     v({.key = "geodesic.bridge_islands", .label = "Bridge islands",
        .doc = "Join each island (a part cut off by a depth step, e.g. a hand in front of the body) "
-              "to the body at its 3D-nearest reached pixel, so it gets distances too.",
+              "to the body at its 3D-nearest reached pixel, so it gets distances too; not one more "
+              "than 0.4 m behind that pixel (another person, merged into the mask where the two "
+              "overlap in the image).",
        },
       &bridge_islands);
   }

@@ -18,12 +18,14 @@ constexpr float kBucketWidth = 0.001f;  // metres per bucket (Dial queue)
 constexpr int kBridgeReach = 24;          // input pixels an island may be from the body
 constexpr std::size_t kMinIsland = 8;     // smaller islands are noise, not body parts
 // Metres, at most, that an island lies behind the body where it is nearest
-// it: a part cut off by a depth step behind the body (the far arm side-on)
-// is nearer. A second person a step behind, merged into the user's mask where
-// the two overlap in the image, is not, and bridged they took a hand label
-// (synthetic:demo with synthetic.second_person, frames 551-561: the torso
-// 40-50 cm off). In front there is no such limit: a foot kicked at the camera
-// hides its shin and lies 0.5 m before the knee (synthetic:demo, frame 810).
+// it: a part of the body cut off by a depth step behind it (the far arm
+// side-on) lies within the body's own depth. A second person a step behind,
+// merged into the user's mask where the two overlap in the image, lies
+// farther (0.9 m in synthetic:demo with synthetic.second_person, 0.6 m in
+// the Skeltrack two-person frame); bridged, they took a hand label (that
+// clip's mean joint error 9.6 cm, 6.8 with the limit). In front there is no
+// limit: a foot kicked at the camera hides its shin and lies 0.5 m before
+// the knee (a 3D limit of 0.4 m cut it off at synthetic:demo frame 810).
 constexpr float kMaxBridgeBehind = 0.4f;
 
 // The bucket of a distance (through int: a float to size_t conversion costs

@@ -34,7 +34,7 @@ class ProtrusionFinder {
   const cv::Mat1i& component() const { return component_; }
 
  private:
-  cv::Mat1f depth_;      // working grid, metres; 0 off the body
+  cv::Mat1f depth_;               // working grid, metres; 0 off the body
   SquareMorphology morphology_;  // the closing's passes, on its own buffers
   cv::Mat1f dilated_;
   cv::Mat1f surface_;

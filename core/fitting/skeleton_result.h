@@ -55,7 +55,7 @@ enum class VerdictReason : std::uint8_t {
   NoTorso,           // no torso this frame: nothing is classified
   LabelledOther,     // this track already holds another role
   Extrapolated,      // not measured this frame
-  Protrusion,        // on a protrusion's tip (a part in front of the body): a hand only, where no extremum qualifies
+  Protrusion,        // on a protrusion's tip (a part in front of the body): a hand only, where no extremum qualifies and facing the camera
   WaitsForHead,      // hands wait for the head
   AtShoulder,        // hand: value: metres from the fitted shoulder nearest, limit: the least (scaled)
   TooYoung,          // value: age, limit: the role's min lifetime (frames)

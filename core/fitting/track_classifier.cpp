@@ -182,7 +182,8 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // side-on, 0.3 m above the torso and nearer it in XZ than the head (it took
   // the head's label: docs/tracking.md, session 7). So it is never the head,
   // a foot or the manipulator's end, and a hand only where no extremum
-  // qualifies; a label already held stays on its track when the track goes
+  // qualifies and only while the fit faces the camera (kProtrusionHandYaw);
+  // a label already held stays on its track when the track goes
   // on through a protrusion (a hand moving onto the chest).
   const auto onProtrusion = [&](const Track& t) {
     return t.feature >= 0 && static_cast<std::size_t>(t.feature) < features.points.size() &&
@@ -296,7 +297,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     return std::min((p - cues.shoulders[0]).norm(), (p - cues.shoulders[1]).norm());
   };
   const auto atShoulder = [&](const Track& t) { return shoulderDistance(t) < at_shoulder; };
-  // `protrusions`: a protrusion's tip may qualify (only where no extremum does).
+  // `protrusions`: a protrusion's tip may qualify (only where no extremum does, facing the camera).
   const auto handCandidate = [&](FeatureRole role, const Track& t, Verdicts& v, bool protrusions = false) {
     return free(t, role, v) && (protrusions || notProtrusion(t, role, v)) &&
            !v.fails(t, role, atShoulder(t), VerdictReason::AtShoulder, shoulderDistance(t), at_shoulder) &&
@@ -375,6 +376,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (better_waits) std::erase_if(labels, [&](const auto& l) { return l.second == role; });
   }
 
+  const bool protrusion_hands = facing.z() < -std::cos(kProtrusionHandYaw * std::numbers::pi / 180);
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     if (!wants(role)) continue;
     // Hands wait for the head, one that has lived the head's lifetime (a
@@ -387,7 +389,6 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     const Track* best = nullptr;
     // Extrema first (a protrusion's tip records its verdict); protrusions'
     // tips only where no extremum qualifies, and only facing the camera.
-    const bool protrusion_hands = facing.z() < -std::cos(kProtrusionHandYaw * std::numbers::pi / 180);
     for (const bool protrusions : {false, true}) {
       if (protrusions && !protrusion_hands) break;
       for (const auto& t : tracks) {

@@ -2,7 +2,8 @@
 // Grey dilation and erosion of a float grid by a square window, as
 // cv::dilate/cv::erode with a MORPH_RECT kernel of 2*half+1 and
 // BORDER_CONSTANT, but on buffers kept from call to call: no heap
-// allocation once the grid's size repeats (OpenCV allocates its buffers on
+// allocation once the grid's size and a window as large have been seen
+// (the line buffers grow with the window; OpenCV allocates its buffers on
 // every call). Separable, rows then columns; each line is a van Herk/Gil-Werman
 // running max (min), three comparisons per cell whatever the window.
 #include <vector>
