@@ -17,6 +17,7 @@
 #include "core/pipeline/param_set.h"
 #include "core/pipeline/pipeline.h"
 #include "core/sources/source_factory.h"
+#include "core/util/square_morphology.h"
 #include "tests/test_support.h"
 
 namespace opensf {
@@ -108,6 +109,24 @@ TEST(SteadyState, ProtrusionsAllocateNothing) {
   ParamSet params;
   params.features.protrusions = true;
   expectClipAllocatesNothing("synthetic:cross_arms", params);
+}
+
+// The protrusions' window follows the person's depth: one who comes nearer
+// than ever before widens it, and that must not allocate either
+// (ProtrusionFinder reserves for its largest window).
+TEST(SteadyState, AWiderClosingWindowAllocatesNothingOnceReserved) {
+  OPENSF_REQUIRE_COUNTING();
+  const cv::Mat1f grid(120, 160, 1.0f);
+  cv::Mat1f out;
+  SquareMorphology morphology;
+  morphology.reserve(grid.cols, grid.rows, 31);
+  morphology.dilate(grid, out, 1, 0.0f);  // the grid's size seen once
+  const std::uint64_t before = cli::threadAllocations();
+  for (const int half : {2, 8, 31}) {
+    morphology.dilate(grid, out, half, 0.0f);
+    morphology.erode(out, out, half, 1e6f);
+  }
+  EXPECT_EQ(cli::threadAllocations() - before, 0u);
 }
 
 }  // namespace

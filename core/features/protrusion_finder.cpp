@@ -16,6 +16,8 @@ constexpr float kFar = 1e6f;  // metres: "no surface here" for the closing's sec
 constexpr float kMinInsideShare = 0.6f;
 // Fewer cells are the depth's noise (a hand at 4 m still covers a dozen).
 constexpr int kMinCells = 6;
+// The closing's half window, in cells, at most.
+constexpr int kMaxHalf = 31;
 
 // Working cells per unit of X/Z (the focal length on the working grid), from
 // the two body cells farthest apart on the source's row: X/Z is the ray's
@@ -44,7 +46,8 @@ void ProtrusionFinder::find(const GeodesicMap& map, const FeatureParams& params,
   const float torso_z = map.pointAt(map.source.x, map.source.y).z();
   if (focal <= 0 || torso_z <= 0) return;
   // The window in cells at the torso's depth (odd, so it is centred).
-  const int half = std::clamp(static_cast<int>(std::lround(0.5 * params.protrusion_window * focal / torso_z)), 1, 31);
+  const int half =
+      std::clamp(static_cast<int>(std::lround(0.5 * params.protrusion_window * focal / torso_z)), 1, kMaxHalf);
 
   // Depth of the reached body cells (islands left unreached are no body here).
   depth_.create(h, w);
@@ -55,6 +58,7 @@ void ProtrusionFinder::find(const GeodesicMap& map, const FeatureParams& params,
   // Closing: the farthest body depth around each cell (off the body is 0,
   // never the farthest), then the nearest of those (a cell with no body
   // around has no surface: far, never the nearest).
+  morphology_.reserve(w, h, kMaxHalf);  // a person nearer than before allocates nothing
   morphology_.dilate(depth_, dilated_, half, 0.0f);
   for (int y = 0; y < h; ++y) {
     float* row = dilated_.ptr<float>(y);

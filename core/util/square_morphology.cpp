@@ -34,6 +34,15 @@ void pickRows(const float* a, const float* b, float* out, int n, Pick pick) {
 
 }  // namespace
 
+void SquareMorphology::reserve(int width, int height, int max_half) {
+  const auto line = static_cast<std::size_t>(width + 2 * max_half);
+  line_.reserve(line);
+  line_prefix_.reserve(line);
+  border_row_.reserve(static_cast<std::size_t>(width));
+  prefix_.reserve(static_cast<std::size_t>(height + 2 * max_half) * static_cast<std::size_t>(width));
+  suffix_.reserve(prefix_.capacity());
+}
+
 void SquareMorphology::dilate(const cv::Mat1f& in, cv::Mat1f& out, int half, float border) {
   apply(in, out, half, border, [](float a, float b) { return std::max(a, b); });
 }

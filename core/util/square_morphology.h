@@ -2,9 +2,9 @@
 // Grey dilation and erosion of a float grid by a square window, as
 // cv::dilate/cv::erode with a MORPH_RECT kernel of 2*half+1 and
 // BORDER_CONSTANT, but on buffers kept from call to call: no heap
-// allocation once the grid's size and a window as large have been seen
-// (the line buffers grow with the window; OpenCV allocates its buffers on
-// every call). Separable, rows then columns; each line is a van Herk/Gil-Werman
+// allocation once the grid's size has been seen and the buffers reserved for
+// the largest window (they grow with the window; OpenCV allocates its
+// buffers on every call). Separable, rows then columns; each line is a van Herk/Gil-Werman
 // running max (min), three comparisons per cell whatever the window.
 #include <vector>
 
@@ -20,6 +20,9 @@ class SquareMorphology {
   // be `in`.
   void dilate(const cv::Mat1f& in, cv::Mat1f& out, int half, float border);
   void erode(const cv::Mat1f& in, cv::Mat1f& out, int half, float border);
+  // Room for grids up to `width` x `height` and windows up to `max_half`: a
+  // window wider than any before then allocates nothing either.
+  void reserve(int width, int height, int max_half);
 
  private:
   template <class Pick>
