@@ -4,8 +4,9 @@
 // BORDER_CONSTANT, but on buffers kept from call to call: no heap
 // allocation once the grid's size has been seen and the buffers reserved for
 // the largest window (they grow with the window; OpenCV allocates its
-// buffers on every call). Separable, rows then columns; each line is a van Herk/Gil-Werman
-// running max (min), three comparisons per cell whatever the window.
+// buffers on every call). Separable, rows then columns; each line is a van
+// Herk/Gil-Werman running max (min), three comparisons per cell whatever the
+// window.
 #include <vector>
 
 #include <opencv2/core.hpp>
