@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/fitting/skeleton_fitter.h"
 #include "core/fitting/skeleton_model.h"
 #include "core/fitting/track_classifier.h"
 
@@ -460,7 +461,8 @@ TEST(ProtrusionTips, NeverTheHeadAndAHandOnlyWhereNoExtremumQualifies) {
 
 // Turned side-on, the near shoulder and upper arm stand out in front of the
 // chest: a protrusion's tip is a hand candidate only while the body faces
-// the camera within 45 degrees.
+// the camera (within SkeletonFitter::kCrossingYaw, 45 degrees, the cue the
+// fitter gives).
 TEST(ProtrusionTips, AHandOnlyFacingTheCamera) {
   FeatureSet features = torsoOnly();
   features.points.resize(2);
@@ -475,7 +477,8 @@ TEST(ProtrusionTips, AHandOnlyFacingTheCamera) {
   };
   for (const double yaw : {-30.0, -60.0}) {
     SCOPED_TRACE(yaw);
-    const Classified run = classify(classifier(), "upper", {chest_hand, head}, features, {}, {}, turned(yaw));
+    const ClassifierCues cues{.facing_camera = std::abs(yaw) < SkeletonFitter::kCrossingYaw};
+    const Classified run = classify(classifier(), "upper", {chest_hand, head}, features, {}, cues, turned(yaw));
     EXPECT_EQ(roleOf(run.labels, 3), Role::Head);
     if (yaw > -45) {
       EXPECT_EQ(roleOf(run.labels, 2), Role::RightHand);

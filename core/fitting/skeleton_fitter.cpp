@@ -209,6 +209,10 @@ void SkeletonFitter::updateHeading(PoseProblem& problem) {
   }
 }
 
+bool SkeletonFitter::facingCamera() const {
+  return yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw;
+}
+
 // The direction the torso faces (camera frame, unit): -z turned by the root's yaw.
 Eigen::Vector3d SkeletonFitter::facing(const PoseVector& pose) const {
   if (yaw_dof_ < 0) return {0, 0, -1};
@@ -362,8 +366,8 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   // Last frame's shoulders, where the fit had them and faced the camera:
   // turning, a shoulder fitted 20-30 cm off refused the hand beside it
   // (synthetic:walk at 1.60 m, frame 140, the hands then swapped).
-  if (state_.shoulders_tracked && shoulder_joints_[0] >= 0 && shoulder_joints_[1] >= 0 &&
-      (yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw)) {
+  cues.facing_camera = facingCamera();
+  if (state_.shoulders_tracked && shoulder_joints_[0] >= 0 && shoulder_joints_[1] >= 0 && cues.facing_camera) {
     kin.forward(state_.pose, posed_);
     cues.has_shoulders = true;
     cues.shoulders = {posed_.position[shoulder_joints_[0]], posed_.position[shoulder_joints_[1]]};
@@ -401,9 +405,8 @@ void SkeletonFitter::followCrossedHands(const FitInput& in, SkeletonResult& out)
   if (!head) return;
   const Eigen::Vector3d torso = toDouble(in.features.torso);
   const Eigen::Vector3d right = facing(state_.pose).cross(toDouble(head->position) - torso);
-  const bool facing_camera = yaw_dof_ < 0 || std::abs(state_.pose[yaw_dof_]) < kCrossingYaw;
   if (followHandCrossing(state_.crossing, state_.labels, in.tracks, torso, right, state_.pose[kinematics_->sizeIndex()],
-                         facing_camera))
+                         facingCamera()))
     swapHandVerdicts(out.verdicts);
 }
 

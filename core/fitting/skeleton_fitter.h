@@ -107,8 +107,9 @@ class SkeletonFitter {
   static constexpr double kToesTowardCamera = 0.055;
   static constexpr double kClearlyLowerEnergy = 0.8;
   static constexpr int kSwappedHandsRounds = 3;
-  // Hands are followed through a crossing (hand_crossing.h) while the fit
-  // faces the camera within this many degrees.
+  // The fit faces the camera within this many degrees (facingCamera()):
+  // hands are followed through a crossing (hand_crossing.h), the shoulders
+  // refuse their bumps as hands, and a protrusion's tip may be a hand.
   static constexpr double kCrossingYaw = 45;
 
   SkeletonFitter() { setParams({}); }
@@ -139,6 +140,9 @@ class SkeletonFitter {
   void updateWalk(const FeatureSet& features, const std::optional<Eigen::Vector3f>& body);
   void updateHeading(PoseProblem& problem);
   Eigen::Vector3d facing(const PoseVector& pose) const;
+  // The fit (last frame's pose) faces the camera within kCrossingYaw; a
+  // model without a yaw always does.
+  bool facingCamera() const;
 
   Params params_;
   const SkeletonModel* model_ = nullptr;

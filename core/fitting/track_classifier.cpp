@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -74,11 +73,6 @@ constexpr double kClearlyBelow = 0.2;
 // folded high, a hug) is refused too; no clip has that pose, so its cost is
 // not measured.
 constexpr double kAtShoulder = 0.13;
-// A protrusion's tip is a hand candidate only while the body faces the
-// camera within this angle (degrees): turned further, the near shoulder and
-// upper arm stand out in front of the chest (synthetic:turn at 1.70 m: the
-// near hand's label went to one at -50 degrees).
-constexpr double kProtrusionHandYaw = 45;
 // A foot this far across the body (metres, reference size) is on the wrong
 // side: feet stand nearer the midline than hands hang.
 constexpr double kFootClearlyAcross = 0.06;
@@ -182,7 +176,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // side-on, 0.3 m above the torso and nearer it in XZ than the head (it took
   // the head's label: docs/tracking.md, session 7). So it is never the head,
   // a foot or the manipulator's end, and a hand only where no extremum
-  // qualifies and only while the fit faces the camera (kProtrusionHandYaw);
+  // qualifies and only while the fit faces the camera (cues.facing_camera);
   // a label already held stays on its track when the track goes
   // on through a protrusion (a hand moving onto the chest).
   const auto onProtrusion = [&](const Track& t) {
@@ -376,7 +370,6 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (better_waits) std::erase_if(labels, [&](const auto& l) { return l.second == role; });
   }
 
-  const bool protrusion_hands = facing.z() < -std::cos(kProtrusionHandYaw * std::numbers::pi / 180);
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     if (!wants(role)) continue;
     // Hands wait for the head, one that has lived the head's lifetime (a
@@ -390,7 +383,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     // Extrema first (a protrusion's tip records its verdict); protrusions'
     // tips only where no extremum qualifies, and only facing the camera.
     for (const bool protrusions : {false, true}) {
-      if (protrusions && !protrusion_hands) break;
+      if (protrusions && !cues.facing_camera) break;
       for (const auto& t : tracks) {
         if ((protrusions && !onProtrusion(t)) || !handCandidate(role, t, why, protrusions)) continue;
         why.qualified(t, role, VerdictRanking::FarthestAlongBody, t.geodesic, limb_geodesic);

@@ -51,6 +51,12 @@ struct ClassifierCues {
   // The hands passed each other (hand_crossing.h): each hand belongs on the
   // other side.
   bool hands_crossed = false;
+  // The fit faces the camera (SkeletonFitter::facingCamera(); so does a
+  // skeleton not fitted yet): a protrusion's tip may then be a hand. Turned
+  // further, the near shoulder and upper arm stand out in front of the chest
+  // (synthetic:turn at 1.70 m: the near hand's label went to one at -50
+  // degrees).
+  bool facing_camera = true;
   // The fitted shoulders (camera frame; last frame's pose), when the model
   // has them: a track at one is the shoulder's bump, not a hand.
   bool has_shoulders = false;
