@@ -120,9 +120,10 @@ TEST(Features, AForearmOnTheChestIsAProtrusionTip) {
   cv::Rect forearm;
   const cv::Mat1w depth = slabWithForearm(forearm);
   const auto camera = CameraIntrinsics::kinectV1(160, 120);
-  FeatureParams on;
+  FeatureParams on, off;
   on.protrusions = true;
-  const Detected without = detect(depth, camera, {}, {});
+  off.protrusions = false;
+  const Detected without = detect(depth, camera, {}, off);
   const Detected with = detect(depth, camera, {}, on);
   // The forearm's far end (from the bridge) is on one of its short sides.
   const cv::Point2f left(static_cast<float>(forearm.x), static_cast<float>(forearm.y + forearm.height / 2));
