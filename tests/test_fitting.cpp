@@ -839,6 +839,26 @@ TEST(SkeletonFitting, TheLowerBodysFeetLabelsGiveWayAcrossTheBody) {
   EXPECT_LT(100 * e.overall.meanError(), 10.0);
 }
 
+// Walking in side-on, the lower body tells the feet by its own yaw only: at
+// 1.90 m both labels came out across the body and stayed, since a foot
+// label gives way only to a free foot (standing, frames 120 on: left and
+// right foot 30 and 35 cm off). Facing the camera with the toes toward it,
+// the two are exchanged (4.0 and 3.8 cm).
+TEST(SkeletonFitting, TheLowerBodysSwappedFeetAreExchangedFacingTheCamera) {
+  ParamSet params;
+  params.fitting.skeleton = "lower";
+  params.synthetic.height = 1.90;
+  int feet = 0;
+  for (const JointScore& j : scoreClip("still", params, 120).joints)
+    if (j.name == "left_foot" || j.name == "right_foot") {
+      SCOPED_TRACE(j.name);
+      ++feet;
+      EXPECT_GT(j.visible, 40);
+      EXPECT_LT(100 * j.meanError(), 8.0);
+    }
+  EXPECT_EQ(feet, 2);
+}
+
 // Walking in side-on, a person 1.60 m tall shows the leading leg first: the
 // skeleton, put on it, stayed there (frames 33-45, every joint 70-80 cm
 // off) until the head came. It now waits for a head label.

@@ -355,6 +355,39 @@ TEST(FootLabels, AFootLabelAcrossTheBodyGivesWayToTheFootOnItsSide) {
   EXPECT_EQ(roleOf(feet({right_foot, left_foot}, no_head), 1), Role::LeftFoot);
 }
 
+// Both foot labels across the body: classify frees neither (no free foot
+// waits), feetAcross says so for the fitter to exchange them. Not when either
+// is on its side, near the midline, or extrapolated, nor with a head role but
+// no head; the lower body (no head role) tells the sides by the facing alone,
+// and turned round the same tracks are on their sides.
+TEST(FootLabels, BothFeetAcrossTheBodyAreReportedForTheFitter) {
+  const Track head = track(9, {0, -0.7f, 0}), right_foot = track(1, {-0.13f, 0.9f, 0}, 30, 1.0f);
+  const Track left_foot = track(2, {0.13f, 0.9f, 0}, 30, 1.0f);
+  const TrackClassifier c = classifier();
+  const auto across = [&](std::string_view model, const std::vector<Track>& tracks, const TrackLabels& labels,
+                          const Eigen::Vector3d& facing = kFacingCamera) {
+    return c.feetAcross(skeletonModel(model).roles(), torsoOnly(), tracks, 1.0, facing, labels);
+  };
+  const TrackLabels swapped = {{9, Role::Head}, {1, Role::LeftFoot}, {2, Role::RightFoot}};
+  EXPECT_TRUE(across("full", {head, right_foot, left_foot}, swapped));
+  EXPECT_EQ(classify(c, "full", {head, right_foot, left_foot}, torsoOnly(), swapped).labels, swapped);
+  EXPECT_FALSE(across("full", {head, right_foot, left_foot},
+                      {{9, Role::Head}, {1, Role::RightFoot}, {2, Role::LeftFoot}}));
+  const Track near_midline = track(1, {-0.03f, 0.9f, 0}, 30, 1.0f);
+  EXPECT_FALSE(across("full", {head, near_midline, left_foot}, swapped));
+  Track lost = right_foot;
+  lost.state = TrackState::Extrapolated;
+  EXPECT_FALSE(across("full", {head, lost, left_foot}, swapped));
+  const TrackLabels feet_only = {{1, Role::LeftFoot}, {2, Role::RightFoot}};
+  EXPECT_FALSE(across("full", {right_foot, left_foot}, feet_only));  // the sides wait for the head
+  EXPECT_TRUE(across("lower", {right_foot, left_foot}, feet_only));
+  EXPECT_FALSE(across("lower", {right_foot, left_foot}, feet_only, Eigen::Vector3d(0, 0, 1)));
+
+  TrackLabels labels = swapped;
+  swapFootLabels(labels);
+  EXPECT_EQ(labels, (TrackLabels{{9, Role::Head}, {1, Role::RightFoot}, {2, Role::LeftFoot}}));
+}
+
 // The head's track can change id (a new track while the old one is lost);
 // if the new one is too young then, the label goes to a shoulder's bump and
 // stayed there while it lived (synthetic:still at 1.70 m: head 23 cm off).

@@ -374,6 +374,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   }
   classifier_.classify(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels,
                         &out.verdicts, cues);
+  exchangeFeetAcrossTheBody(in, size, out);
   followCrossedHands(in, out);
   for (const auto& l : state_.labels) state_.seen_roles |= 1u << static_cast<unsigned>(l.second);
 
@@ -507,6 +508,22 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
   problem_->targets = kept_targets_;
   evidence_ = kept_evidence_;
   out.energy = kept_out_energy;
+}
+
+// Both foot labels across the body: given walking in side-on (the lower
+// body tells the sides by its own yaw only) or in a crossed stride, they
+// stay, as a foot label gives way only to a free foot (lower body at 1.90 m,
+// synthetic:still: 24.5 cm, the feet swapped from the entrance on). Where
+// the person faces the camera, the fit within kCrossingYaw and the toes
+// reaching toward it (the back view is the front view mirrored but for the
+// feet), they are exchanged; toeReach runs on such frames only.
+void SkeletonFitter::exchangeFeetAcrossTheBody(const FitInput& in, double size, SkeletonResult& out) {
+  if (!facingCamera() ||
+      !classifier_.feetAcross(roles_, in.features, in.tracks, size, facing(state_.pose), state_.labels))
+    return;
+  if (!(toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera)) return;
+  swapFootLabels(state_.labels);
+  swapFootVerdicts(out.verdicts);
 }
 
 void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out) {

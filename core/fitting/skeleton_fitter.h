@@ -133,6 +133,7 @@ class SkeletonFitter {
   void buildPath(const FitInput& in, FeatureRole role);
   // The hand labels exchanged, their paths with them (the turn-round hypothesis).
   void swapHandLabels(const FitInput& in);
+  void exchangeFeetAcrossTheBody(const FitInput& in, double size, SkeletonResult& out);
   void followCrossedHands(const FitInput& in, SkeletonResult& out);
   void tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);

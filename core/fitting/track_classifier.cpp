@@ -46,7 +46,40 @@ void swapHandVerdicts(std::vector<TrackVerdict>& verdicts) {
   }
 }
 
+FeatureRole otherFoot(FeatureRole role) {
+  if (role == FeatureRole::LeftFoot) return FeatureRole::RightFoot;
+  if (role == FeatureRole::RightFoot) return FeatureRole::LeftFoot;
+  return role;
+}
+
+void swapFootLabels(TrackLabels& labels) {
+  for (auto& label : labels) label.second = otherFoot(label.second);
+}
+
+void swapFootVerdicts(std::vector<TrackVerdict>& verdicts) {
+  for (TrackVerdict& v : verdicts) {
+    v.role = otherFoot(v.role);
+    std::swap(v.checks[static_cast<std::size_t>(FeatureRole::LeftFoot)],
+              v.checks[static_cast<std::size_t>(FeatureRole::RightFoot)]);
+  }
+}
+
 namespace {
+
+// The person's right across the body (camera frame, not unit): the facing
+// direction crossed with up, the torso -> head line (without a head, the
+// vertical).
+Eigen::Vector3d bodyRight(const FeatureSet& features, const Track* head, const Eigen::Vector3d& facing) {
+  const Eigen::Vector3d up =
+      head ? (head->position.cast<double>() - features.torso.cast<double>()) : Eigen::Vector3d(0, -1, 0);
+  return facing.cross(up);
+}
+
+// How far `t` lies toward the person's right of the torso (metres).
+double towardRight(const Track& t, const FeatureSet& features, const Eigen::Vector3d& right) {
+  const double unit = right.norm();
+  return unit > 0 ? (t.position.cast<double>() - features.torso.cast<double>()).dot(right) / unit : 0.0;
+}
 
 bool labelled(const TrackLabels& labels, int id) {
   return std::any_of(labels.begin(), labels.end(), [id](const auto& l) { return l.first == id; });
@@ -261,24 +294,18 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // the lower body, the vertical).
   const Track* head = trackOf(labels, tracks, FeatureRole::Head);
   const bool head_role = std::find(roles.begin(), roles.end(), FeatureRole::Head) != roles.end();
-  const Eigen::Vector3d torso = features.torso.cast<double>();
-  const Eigen::Vector3d up = head ? (head->position.cast<double>() - torso) : Eigen::Vector3d(0, -1, 0);
-  const Eigen::Vector3d right = facing.cross(up);
-  const double unit = right.norm();
+  const Eigen::Vector3d right = bodyRight(features, head, facing);
   // How far a track lies on `role`'s side of the body (metres; negative:
   // across). Crossed hands belong across.
-  const auto towardRight = [&](const Track& t) {
-    return unit > 0 ? (t.position.cast<double>() - torso).dot(right) / unit : 0.0;
-  };
   const auto sideOf = [&](FeatureRole role, const Track& t) {
-    const double s = towardRight(t);
+    const double s = towardRight(t, features, right);
     const bool crossed = cues.hands_crossed && (role == FeatureRole::LeftHand || role == FeatureRole::RightHand);
     return isLeft(role) != crossed ? -s : s;
   };
   const auto sideMatches = [&](FeatureRole role, const Track& t) { return sideOf(role, t) > 0; };
   // The side check with its verdict: metres toward the person's right.
   const auto wrongSide = [&](FeatureRole role, const Track& t, Verdicts& v) {
-    return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, towardRight(t));
+    return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, towardRight(t, features, right));
   };
   // Crossed forearms on the chest leave the hands no extremum, and the bumps
   // of the shoulders took the hand labels for the hold (synthetic:cross_arms:
@@ -434,6 +461,22 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (best) labels.emplace_back(best->id, FeatureRole::Effector);
   }
   why.finish(labels);
+}
+
+bool TrackClassifier::feetAcross(const std::vector<FeatureRole>& roles, const FeatureSet& features,
+                                 const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
+                                 const TrackLabels& labels) const {
+  if (!features.has_torso) return false;
+  const Track* left = trackOf(labels, tracks, FeatureRole::LeftFoot);
+  const Track* right_foot = trackOf(labels, tracks, FeatureRole::RightFoot);
+  if (!left || !right_foot || left->state != TrackState::Measured || right_foot->state != TrackState::Measured)
+    return false;
+  // With a head role, the sides wait for the head (as the feet's give-way does).
+  const Track* head = trackOf(labels, tracks, FeatureRole::Head);
+  if (!head && std::find(roles.begin(), roles.end(), FeatureRole::Head) != roles.end()) return false;
+  const Eigen::Vector3d right = bodyRight(features, head, facing);
+  const double across = kFootClearlyAcross * size;
+  return towardRight(*left, features, right) > across && towardRight(*right_foot, features, right) < -across;
 }
 
 }  // namespace opensf

@@ -37,6 +37,10 @@ FeatureRole otherHand(FeatureRole role);
 // The hand labels exchanged; the verdicts' roles and hand checks exchanged.
 void swapHandLabels(TrackLabels& labels);
 void swapHandVerdicts(std::vector<TrackVerdict>& verdicts);
+// The foot labels exchanged (other roles unchanged); the verdicts' roles
+// and foot checks exchanged.
+void swapFootLabels(TrackLabels& labels);
+void swapFootVerdicts(std::vector<TrackVerdict>& verdicts);
 
 // What the fitter knows beyond the tracks.
 struct ClassifierCues {
@@ -88,6 +92,13 @@ class TrackClassifier {
                 const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
                 TrackLabels& labels, std::vector<TrackVerdict>* verdicts = nullptr,
                 const ClassifierCues& cues = {}) const;
+  // Both foot labels are on measured tracks and each clearly across the body,
+  // the sides told as classify tells them. No rule of classify frees either
+  // then (a label gives way only to a free foot): SkeletonFitter exchanges
+  // them where the person faces the camera.
+  bool feetAcross(const std::vector<FeatureRole>& roles, const FeatureSet& features,
+                  const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
+                  const TrackLabels& labels) const;
 
  private:
   Params params_;
