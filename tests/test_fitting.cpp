@@ -839,6 +839,25 @@ TEST(SkeletonFitting, TheLowerBodysFeetLabelsGiveWayAcrossTheBody) {
   EXPECT_LT(100 * e.overall.meanError(), 10.0);
 }
 
+// The lower body has no head to take its size from; held near the
+// reference body's by the prior, a 1.90 m person was fitted at 0.96 (standing,
+// frames 120 on: pelvis and hips 13-15 cm low, the torso 17 cm). The feet's
+// geodesic distance from the centre gives the size (6-7 and 8 cm).
+TEST(SkeletonFitting, TheLowerBodyTakesItsSizeFromTheFeet) {
+  ParamSet params;
+  params.fitting.skeleton = "lower";
+  params.synthetic.height = 1.90;
+  int scored = 0;
+  for (const JointScore& j : scoreClip("still", params, 120).joints)
+    if (j.name == "pelvis" || j.name == "left_hip" || j.name == "right_hip" || j.name == "torso") {
+      SCOPED_TRACE(j.name);
+      ++scored;
+      EXPECT_GT(j.visible, 40);
+      EXPECT_LT(100 * j.meanError(), j.name == "torso" ? 11.0 : 9.0);
+    }
+  EXPECT_EQ(scored, 4);
+}
+
 // Walking in side-on, the lower body tells the feet by its own yaw only: at
 // 1.90 m both labels came out across the body and stayed, since a foot
 // label gives way only to a free foot (standing, frames 120 on: left and

@@ -75,9 +75,10 @@ struct FittingParams {
       &ccd_minimize_size);
     v({.key = "fitting.size_prior", .label = "Size prior",
        .doc = "Pull of the optimised size toward the reference body (1.75 m tall), per squared "
-              "size unit: people's sizes scatter about it, and the lower body has nothing above the "
-              "pelvis to hold its size up (without the pull it shrinks to the limit, 0.75). "
-              "0 leaves the size to the data alone.",
+              "size unit: people's sizes scatter about it. The lower body has nothing above the "
+              "pelvis to hold its size up (without a pull it shrinks to the limit, 0.75): once both "
+              "feet are seen it is pulled instead toward the size their geodesic distance from the "
+              "centre gives, at weight 1. 0 leaves the size to the data alone.",
        .min = 0.0, .max = 5.0, .step = 0.05},
       &size_prior);
     v({.key = "fitting.classify_by_motion", .label = "Classify hands by motion",

@@ -46,7 +46,7 @@ void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const 
   }
   if (optimise_size) {
     out[r++] = std::sqrt(size_pull) * (pose[kin_->sizeIndex()] - previous[kin_->sizeIndex()]);
-    out[r++] = std::sqrt(size_prior) * (pose[kin_->sizeIndex()] - 1.0);
+    out[r++] = std::sqrt(size_prior) * (pose[kin_->sizeIndex()] - size_centre);
   }
   if (headingActive()) out[r++] = std::sqrt(heading_weight) * (pose[heading_dof] - heading) * kRadiansPerDegree;
 }
@@ -54,7 +54,7 @@ void PoseProblem::residuals(const PoseVector& pose, Eigen::VectorXd& out) const 
 double PoseProblem::dofPrior(const PoseVector& pose, int i) const {
   if (i == kin_->sizeIndex()) {
     if (!optimise_size) return 0;
-    const double d = pose[i] - previous[i], r = pose[i] - 1.0;
+    const double d = pose[i] - previous[i], r = pose[i] - size_centre;
     return size_pull * d * d + size_prior * r * r;
   }
   const DofKind k = kin_->dof(i).kind;

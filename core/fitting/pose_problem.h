@@ -46,9 +46,11 @@ class PoseProblem {
   double angle_pull = 0.005;          // per squared radian
   double size_pull = 0.5;             // per squared size unit
   // People's sizes scatter about the reference body's (1.75 m): a weak
-  // prior toward it holds the size where nothing else does (the lower body
-  // has no head to hold it up). Per squared size unit (fitting.size_prior).
+  // prior toward it (size_centre 1) holds the size where nothing else does.
+  // Per squared size unit (fitting.size_prior). The lower body has no head
+  // to hold it up: SkeletonFitter centres it on the size its feet give.
   double size_prior = 0.3;
+  double size_centre = 1.0;
   bool optimise_size = true;
   // The root's yaw (its dof `heading_dof`, degrees) drawn toward
   // `heading`; off when the weight is 0 (per squared radian).

@@ -385,6 +385,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   problem.previous = state_.pose;
   problem.optimise_size = params_.fitting.ccd_minimize_size && model_->optimise_size;
   problem.size_prior = params_.fitting.size_prior;
+  sizeFromFeet(in, problem);
   PoseVector pose = state_.pose;
   const int rounds = first ? std::max(params_.fitting.ccd_max_iter, kFirstFrameRounds) : params_.fitting.ccd_max_iter;
   minimise(in, pose, rounds, out);
@@ -524,6 +525,39 @@ void SkeletonFitter::exchangeFeetAcrossTheBody(const FitInput& in, double size, 
   if (!(toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera)) return;
   swapFootLabels(state_.labels);
   swapFootVerdicts(out.verdicts);
+}
+
+// A model with a head has its size held by the head; the lower body has
+// none, and the size prior held it near the reference body's: a 1.90 m
+// person was fitted at 0.96, the torso 22 cm low, a 1.75 m one at 0.95
+// (synthetic:still). A standing person's toes lie about
+// kFootGeodesicPerHeight of their height from the body's centre along the
+// body (the synthetic people, 1.60-1.90 m, two seeds: 0.709-0.719), and the
+// geodesic path bends with the leg, so the pose changes it little. So
+// without a head the prior is centred on the size the feet's geodesic
+// gives, from the 15th frame with both feet measured on, and held harder
+// (kFeetSizePrior: it is evidence, not a guess; at the reference's 0.3 the
+// seven draws gained nothing). The mean remembers about 100 frames: the
+// size does not change, and raised arms move the body's centre up (a
+// 20-frame memory cost arms_up 7.2 -> 8.3 cm at 1.60 m).
+void SkeletonFitter::sizeFromFeet(const FitInput& in, PoseProblem& problem) {
+  problem.size_centre = 1.0;
+  if (head_role_ || problem.size_prior <= 0) return;
+  constexpr double kSmoothing = 0.01;
+  constexpr int kFrames = 15;
+  constexpr double kFeetSizePrior = 1.0;
+  const Track* left = trackOf(state_.labels, in.tracks, FeatureRole::LeftFoot);
+  const Track* right = trackOf(state_.labels, in.tracks, FeatureRole::RightFoot);
+  if (left && right && left->state == TrackState::Measured && right->state == TrackState::Measured) {
+    const double geodesic = 0.5 * (left->geodesic + right->geodesic);
+    state_.feet_geodesic =
+        state_.feet_frames == 0 ? geodesic : (1 - kSmoothing) * state_.feet_geodesic + kSmoothing * geodesic;
+    ++state_.feet_frames;
+  }
+  if (state_.feet_frames >= kFrames) {
+    problem.size_centre = state_.feet_geodesic / (kFootGeodesicPerHeight * kReferenceHeight);
+    problem.size_prior = kFeetSizePrior;
+  }
 }
 
 void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out) {

@@ -59,6 +59,11 @@ struct FitterState {
   // Both shoulders were reported tracked (their targets within
   // kSupportedDistance) on the last frame: their bumps can be told from hands.
   bool shoulders_tracked = false;
+  // The feet's geodesic distance from the body's centre (metres, a running
+  // mean over the frames with both feet measured) and how many such frames:
+  // a model without a head takes its size from it (SkeletonFitter::sizeFromFeet).
+  double feet_geodesic = 0;
+  int feet_frames = 0;
 };
 
 struct FitInput {
@@ -111,6 +116,9 @@ class SkeletonFitter {
   // hands are followed through a crossing (hand_crossing.h), the shoulders
   // refuse their bumps as hands, and a protrusion's tip may be a hand.
   static constexpr double kCrossingYaw = 45;
+  // A standing person's foot (its toes) lies this fraction of their height
+  // from the body's centre along the body (sizeFromFeet).
+  static constexpr double kFootGeodesicPerHeight = 0.713;
 
   SkeletonFitter() { setParams({}); }
   explicit SkeletonFitter(const Params& params) { setParams(params); }
@@ -134,6 +142,7 @@ class SkeletonFitter {
   // The hand labels exchanged, their paths with them (the turn-round hypothesis).
   void swapHandLabels(const FitInput& in);
   void exchangeFeetAcrossTheBody(const FitInput& in, double size, SkeletonResult& out);
+  void sizeFromFeet(const FitInput& in, PoseProblem& problem);
   void followCrossedHands(const FitInput& in, SkeletonResult& out);
   void tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);

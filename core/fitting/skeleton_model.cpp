@@ -17,7 +17,7 @@ using Mat3 = Eigen::Matrix3d;
 // Reference body: 1.75 m, segment lengths as fractions of height (Drillis &
 // Contini, tabulated by Winter). Camera frame, person facing the camera: up
 // is -y, the person's right is -x (the image's left), forward is -z.
-constexpr double kHeight = 1.75;
+constexpr double kHeight = kReferenceHeight;
 constexpr double kTorsoToNeck = 0.15 * kHeight;
 constexpr double kNeckToHead = 0.105 * kHeight;
 constexpr double kShoulderHalfWidth = 0.105 * kHeight;

@@ -13,6 +13,9 @@
 
 namespace opensf {
 
+// The height of the reference body (metres): every model at size 1.
+inline constexpr double kReferenceHeight = 1.75;
+
 // What an end effector is drawn to: the track its classifier labelled.
 enum class FeatureRole { None, Head, LeftHand, RightHand, LeftFoot, RightFoot, Effector };
 std::string_view featureRoleName(FeatureRole role);  // the joint name it labels a track with
