@@ -18,7 +18,7 @@ out=$2
   echo
   echo "Issue 6's targets: mean error at most 5 cm over all joints and frames; head"
   echo "and hands within 10 cm in 95% of visible frames."
-  for skeleton in upper full; do
+  for skeleton in upper lower full; do
     echo
     echo "## \`opensf eval --all-clips --skeleton $skeleton\`"
     echo
@@ -32,14 +32,19 @@ out=$2
   echo "The clips' person is 1.75 m tall, the models' reference size, and one noise"
   echo "draw (\`synthetic.seed\` 1). Left and right after a turn hang on small input"
   echo "changes, so one run is one draw: the same clips for people of other heights"
-  echo "and for other seeds (upper body, all clips):"
-  echo
-  echo '```'
-  for setting in synthetic.height=1.60 synthetic.height=1.70 synthetic.height=1.75 synthetic.height=1.80 \
-                 synthetic.height=1.90 synthetic.seed=2 synthetic.seed=3; do
-    printf '%-22s %s\n' "$setting" "$("$opensf" eval --all-clips --set "$setting" | tail -n 1 | sed 's/^all clips (upper): //; s/, fitting.*//')"
+  echo "and for other seeds (all clips), per model:"
+  for skeleton in upper lower full; do
+    echo
+    echo "\`--skeleton $skeleton\`:"
+    echo
+    echo '```'
+    for setting in synthetic.height=1.60 synthetic.height=1.70 synthetic.height=1.75 synthetic.height=1.80 \
+                   synthetic.height=1.90 synthetic.seed=2 synthetic.seed=3; do
+      printf '%-22s %s\n' "$setting" "$("$opensf" eval --all-clips --skeleton "$skeleton" --set "$setting" | tail -n 1 |
+        sed "s/^all clips ($skeleton): //; s/, fitting.*//")"
+    done
+    echo '```'
   done
-  echo '```'
   echo
   echo "## Feature points, \`opensf eval --all-clips --features\`"
   echo
