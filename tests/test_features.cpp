@@ -120,7 +120,7 @@ TEST(Features, AForearmOnTheChestIsAProtrusionTip) {
   cv::Rect forearm;
   const cv::Mat1w depth = slabWithForearm(forearm);
   const auto camera = CameraIntrinsics::kinectV1(160, 120);
-  FeatureParams on, off;
+  FeatureParams on, off;  // off: the extrema alone, whatever the default
   on.protrusions = true;
   off.protrusions = false;
   const Detected without = detect(depth, camera, {}, off);

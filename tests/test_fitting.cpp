@@ -745,15 +745,17 @@ TEST(SkeletonFitting, ReachingTowardTheCameraTheHandsKeepTheirSides) {
 
 // Turning on the spot (synthetic:turn) the back view is a coin toss: past
 // the profile the body is fitted either still side-on with each hand on its
-// own track, or as a front view with the hands swapped (docs/tracking.md).
+// own track, or as a front view with the hands swapped (docs/fitting.md).
 // One draw of the person says little, so the guard counts draws: seeds 1-12
 // at 1.75 m and seeds 1 and 2 at six other heights. A draw keeps its sides
-// when both hands are within 10 cm on more than half of frames 128-240.
-// Measured: 16 of 24 keep them, the clip's mean error 9.93 cm averaged over
-// the draws (with features.protrusions on: 16 and 9.85 cm, other draws flip).
-// Before the far shoulder was held only from the front, the fit turned to
-// face the camera on every draw (1.80 m: left and right hand within 10 cm in
-// 4% and 0% of frames 128-240; 77% and 61% after).
+// when each hand is seen on more than 60 of frames 128-240 and within 10 cm
+// on more than half of those. Measured: 16 of 24 keep them, the clip's mean
+// error 9.92 cm averaged over the draws (with features.protrusions on: 16 and
+// 9.85 cm, other draws flip). The bounds sit about two spreads lower (a
+// change anywhere reshuffles the tosses: 8 +- 2.3 flips of 24). Before the
+// far shoulder was held only from the front, the turn flipped at four of
+// seven draws (1.80 m: left and right hand within 10 cm in 4% and 0% of
+// frames 128-240; 77% and 61% after).
 TEST(SkeletonFitting, TurningOnTheSpotMostDrawsKeepTheHandsSides) {
   std::vector<std::pair<double, int>> draws;
   for (int seed = 1; seed <= 12; ++seed) draws.emplace_back(1.75, seed);
@@ -773,14 +775,19 @@ TEST(SkeletonFitting, TurningOnTheSpotMostDrawsKeepTheHandsSides) {
       return true;
     });
     bool sides = true;
+    int hands = 0;
     for (const JointScore& j : window.summary().joints)
-      if (j.name == "left_hand" || j.name == "right_hand") sides = sides && j.visible > 60 && j.within10() > 0.5;
+      if (j.name == "left_hand" || j.name == "right_hand") {
+        ++hands;
+        sides = sides && j.visible > 60 && j.within10() > 0.5;
+      }
+    EXPECT_EQ(hands, 2);
     kept += sides;
     if (!sides) flipped += " " + std::to_string(height).substr(0, 4) + "/" + std::to_string(seed);
     mean_error_sum += scorer.summary().overall.meanError();
   }
-  EXPECT_GE(kept, 15) << "of " << draws.size() << " draws; flipped (height/seed):" << flipped;
-  EXPECT_LT(100 * mean_error_sum / static_cast<double>(draws.size()), 10.5);
+  EXPECT_GE(kept, 13) << "of " << draws.size() << " draws; flipped (height/seed):" << flipped;
+  EXPECT_LT(100 * mean_error_sum / static_cast<double>(draws.size()), 11.0);
 }
 
 // Above the manual's 0.3 m search radius the fit fell off a cliff (55 cm
@@ -797,10 +804,12 @@ TEST(SkeletonFitting, AWiderTrackingSearchRadiusKeepsTheFit) {
 }
 
 // The lower body's scores for `names` on synthetic:still once the person
-// stands (frame 120 on), each joint seen on at least 40 frames.
-std::vector<JointScore> standingLowerBody(std::initializer_list<std::string_view> names) {
+// stands (frame 120 on), each joint seen on at least 40 frames; the person
+// `height` metres tall.
+std::vector<JointScore> standingLowerBody(std::initializer_list<std::string_view> names, double height = 1.75) {
   ParamSet params;
   params.fitting.skeleton = "lower";
+  params.synthetic.height = height;
   std::vector<JointScore> out;
   for (const JointScore& j : scoreClip("still", params, 120).joints)
     if (std::find(names.begin(), names.end(), j.name) != names.end()) {
@@ -840,42 +849,23 @@ TEST(SkeletonFitting, TheLowerBodysFeetLabelsGiveWayAcrossTheBody) {
 }
 
 // The lower body has no head to take its size from; held near the
-// reference body's by the prior, a 1.90 m person was fitted at 0.96 (standing,
-// frames 120 on: pelvis and hips 13-15 cm low, the torso 17 cm). The feet's
-// geodesic distance from the centre gives the size (6-7 and 8 cm).
+// reference body's by the prior, a 1.90 m person was fitted at 0.96
+// (standing: pelvis and hips 13-15 cm low, the torso 17 cm). The feet's
+// geodesic distance from the centre gives the size (pelvis 6.7 cm, hips
+// 5.5-5.7, torso 8.3).
 TEST(SkeletonFitting, TheLowerBodyTakesItsSizeFromTheFeet) {
-  ParamSet params;
-  params.fitting.skeleton = "lower";
-  params.synthetic.height = 1.90;
-  int scored = 0;
-  for (const JointScore& j : scoreClip("still", params, 120).joints)
-    if (j.name == "pelvis" || j.name == "left_hip" || j.name == "right_hip" || j.name == "torso") {
-      SCOPED_TRACE(j.name);
-      ++scored;
-      EXPECT_GT(j.visible, 40);
-      EXPECT_LT(100 * j.meanError(), j.name == "torso" ? 11.0 : 9.0);
-    }
-  EXPECT_EQ(scored, 4);
+  for (const JointScore& j : standingLowerBody({"pelvis", "left_hip", "right_hip", "torso"}, 1.90))
+    EXPECT_LT(100 * j.meanError(), j.name == "torso" ? 11.0 : 9.0) << j.name;
 }
 
 // Walking in side-on, the lower body tells the feet by its own yaw only: at
 // 1.90 m both labels came out across the body and stayed, since a foot
-// label gives way only to a free foot (standing, frames 120 on: left and
-// right foot 30 and 35 cm off). Facing the camera with the toes toward it,
-// the two are exchanged (4.0 and 3.8 cm).
+// label gives way only to a free foot (standing: left and right foot 30 and
+// 35 cm off). Facing the camera with the toes toward it, the two are
+// exchanged (4.0 and 3.8 cm).
 TEST(SkeletonFitting, TheLowerBodysSwappedFeetAreExchangedFacingTheCamera) {
-  ParamSet params;
-  params.fitting.skeleton = "lower";
-  params.synthetic.height = 1.90;
-  int feet = 0;
-  for (const JointScore& j : scoreClip("still", params, 120).joints)
-    if (j.name == "left_foot" || j.name == "right_foot") {
-      SCOPED_TRACE(j.name);
-      ++feet;
-      EXPECT_GT(j.visible, 40);
-      EXPECT_LT(100 * j.meanError(), 8.0);
-    }
-  EXPECT_EQ(feet, 2);
+  for (const JointScore& j : standingLowerBody({"left_foot", "right_foot"}, 1.90))
+    EXPECT_LT(100 * j.meanError(), 8.0) << j.name;
 }
 
 // Walking in side-on, a person 1.60 m tall shows the leading leg first: the

@@ -356,10 +356,10 @@ TEST(FootLabels, AFootLabelAcrossTheBodyGivesWayToTheFootOnItsSide) {
 }
 
 // Both foot labels across the body: classify frees neither (no free foot
-// waits), feetAcross says so for the fitter to exchange them. Not when either
-// is on its side, near the midline, or extrapolated, nor with a head role but
-// no head; the lower body (no head role) tells the sides by the facing alone,
-// and turned round the same tracks are on their sides.
+// waits), feetAcross says so for the fitter to exchange them. Not when both
+// or one is on its side, near the midline, or extrapolated, nor with a head
+// role but no head; the lower body (no head role) tells the sides by the
+// facing alone, and turned round the same tracks are on their sides.
 TEST(FootLabels, BothFeetAcrossTheBodyAreReportedForTheFitter) {
   const Track head = track(9, {0, -0.7f, 0}), right_foot = track(1, {-0.13f, 0.9f, 0}, 30, 1.0f);
   const Track left_foot = track(2, {0.13f, 0.9f, 0}, 30, 1.0f);
@@ -375,6 +375,8 @@ TEST(FootLabels, BothFeetAcrossTheBodyAreReportedForTheFitter) {
                       {{9, Role::Head}, {1, Role::RightFoot}, {2, Role::LeftFoot}}));
   const Track near_midline = track(1, {-0.03f, 0.9f, 0}, 30, 1.0f);
   EXPECT_FALSE(across("full", {head, near_midline, left_foot}, swapped));
+  const Track other_right = track(2, {-0.2f, 0.9f, 0}, 30, 1.0f);  // both on the right: one on its side
+  EXPECT_FALSE(across("full", {head, right_foot, other_right}, swapped));
   Track lost = right_foot;
   lost.state = TrackState::Extrapolated;
   EXPECT_FALSE(across("full", {head, lost, left_foot}, swapped));
@@ -386,6 +388,12 @@ TEST(FootLabels, BothFeetAcrossTheBodyAreReportedForTheFitter) {
   TrackLabels labels = swapped;
   swapFootLabels(labels);
   EXPECT_EQ(labels, (TrackLabels{{9, Role::Head}, {1, Role::RightFoot}, {2, Role::LeftFoot}}));
+  std::vector<TrackVerdict> verdicts = classify(c, "full", {head, right_foot, left_foot}, torsoOnly(), swapped).verdicts;
+  const RoleCheck kept_left = verdicts[1].check(Role::LeftFoot);
+  swapFootVerdicts(verdicts);
+  EXPECT_EQ(verdicts[1].role, Role::RightFoot);
+  EXPECT_EQ(verdicts[1].check(Role::RightFoot).reason, kept_left.reason);
+  EXPECT_EQ(verdicts[0].role, Role::Head);
 }
 
 // The head's track can change id (a new track while the old one is lost);

@@ -18,6 +18,7 @@ struct FittingParams {
   double ccd_change_thresh = 0.001;
   bool ccd_minimize_size = true;
   double size_prior = 0.3;
+  double feet_size_prior = 1.0;
   bool classify_by_motion = false;
   double limb_min_geodesic = 0.35;
   double joint_smoothing = 0.0;
@@ -75,12 +76,18 @@ struct FittingParams {
       &ccd_minimize_size);
     v({.key = "fitting.size_prior", .label = "Size prior",
        .doc = "Pull of the optimised size toward the reference body (1.75 m tall), per squared "
-              "size unit: people's sizes scatter about it. The lower body has nothing above the "
-              "pelvis to hold its size up (without a pull it shrinks to the limit, 0.75): once both "
-              "feet are seen it is pulled instead toward the size their geodesic distance from the "
-              "centre gives, at weight 1. 0 leaves the size to the data alone.",
+              "size unit: people's sizes scatter about it, and the lower body has nothing above the "
+              "pelvis to hold its size up (without a pull it shrinks to the limit, 0.75). "
+              "0 leaves the size to the data alone (the lower body's feet: feet size prior).",
        .min = 0.0, .max = 5.0, .step = 0.05},
       &size_prior);
+    v({.key = "fitting.feet_size_prior", .label = "Feet size prior",
+       .doc = "A model without a head (the lower body), after 15 frames with both feet measured: "
+              "pull of the size toward the size the feet's geodesic distance from the centre gives "
+              "(a standing person's toes lie about 0.71 of their height from it), per squared size "
+              "unit, instead of the size prior's. 0 keeps the size prior throughout.",
+       .min = 0.0, .max = 5.0, .step = 0.05},
+      &feet_size_prior);
     v({.key = "fitting.classify_by_motion", .label = "Classify hands by motion",
        .doc = "The manual's rule: a hand (or the manipulator's end) is classified only once it has "
               "moved (minSummedRelMeanSpeed). Off: geometry stands in for motion, so a person "

@@ -529,23 +529,26 @@ void SkeletonFitter::exchangeFeetAcrossTheBody(const FitInput& in, double size, 
 
 // A model with a head has its size held by the head; the lower body has
 // none, and the size prior held it near the reference body's: a 1.90 m
-// person was fitted at 0.96, the torso 22 cm low, a 1.75 m one at 0.95
+// person was fitted at 0.96, the torso 17 cm low, a 1.75 m one at 0.95
 // (synthetic:still). A standing person's toes lie about
 // kFootGeodesicPerHeight of their height from the body's centre along the
 // body (the synthetic people, 1.60-1.90 m, two seeds: 0.709-0.719), and the
 // geodesic path bends with the leg, so the pose changes it little. So
 // without a head the prior is centred on the size the feet's geodesic
-// gives, from the 15th frame with both feet measured on, and held harder
-// (kFeetSizePrior: it is evidence, not a guess; at the reference's 0.3 the
-// seven draws gained nothing). The mean remembers about 100 frames: the
-// size does not change, and raised arms move the body's centre up (a
-// 20-frame memory cost arms_up 7.2 -> 8.3 cm at 1.60 m).
+// gives, from the 15th frame with both feet measured on (their labels
+// settled), at fitting.feet_size_prior (1: it is evidence, not a guess; at
+// the reference's 0.3 the seven draws gained nothing). The mean starts at
+// the first such frame and takes in 1% per frame after: the first frames
+// (walking in) still weigh 87% at the 15th frame and 37% at the 100th. The
+// size does not change, and raised arms move the body's centre up (at 5%
+// per frame arms_up at 1.60 m went 7.2 -> 8.3 cm); a cumulative mean did
+// worse over the seven draws (8.37 against 7.99 cm: 1.60 m's demo flipped
+// its feet at its turn, seed 2's standing clips 0.4-0.7 cm worse).
 void SkeletonFitter::sizeFromFeet(const FitInput& in, PoseProblem& problem) {
   problem.size_centre = 1.0;
-  if (head_role_ || problem.size_prior <= 0) return;
+  if (head_role_ || params_.fitting.feet_size_prior <= 0) return;
   constexpr double kSmoothing = 0.01;
   constexpr int kFrames = 15;
-  constexpr double kFeetSizePrior = 1.0;
   const Track* left = trackOf(state_.labels, in.tracks, FeatureRole::LeftFoot);
   const Track* right = trackOf(state_.labels, in.tracks, FeatureRole::RightFoot);
   if (left && right && left->state == TrackState::Measured && right->state == TrackState::Measured) {
@@ -556,7 +559,7 @@ void SkeletonFitter::sizeFromFeet(const FitInput& in, PoseProblem& problem) {
   }
   if (state_.feet_frames >= kFrames) {
     problem.size_centre = state_.feet_geodesic / (kFootGeodesicPerHeight * kReferenceHeight);
-    problem.size_prior = kFeetSizePrior;
+    problem.size_prior = params_.fitting.feet_size_prior;
   }
 }
 

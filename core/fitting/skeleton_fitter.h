@@ -59,9 +59,10 @@ struct FitterState {
   // Both shoulders were reported tracked (their targets within
   // kSupportedDistance) on the last frame: their bumps can be told from hands.
   bool shoulders_tracked = false;
-  // The feet's geodesic distance from the body's centre (metres, a running
-  // mean over the frames with both feet measured) and how many such frames:
-  // a model without a head takes its size from it (SkeletonFitter::sizeFromFeet).
+  // The feet's geodesic distance from the body's centre (metres, a slow
+  // running mean over the frames with both feet measured) and how many such
+  // frames: a model without a head takes its size from it
+  // (SkeletonFitter::sizeFromFeet).
   double feet_geodesic = 0;
   int feet_frames = 0;
 };

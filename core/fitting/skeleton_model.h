@@ -13,7 +13,7 @@
 
 namespace opensf {
 
-// The height of the reference body (metres): every model at size 1.
+// The height of the reference body (metres): the body models at size 1.
 inline constexpr double kReferenceHeight = 1.75;
 
 // What an end effector is drawn to: the track its classifier labelled.

@@ -16,6 +16,12 @@ const Track* findTrack(const std::vector<Track>& tracks, int id) {
   return nullptr;
 }
 
+FeatureRole otherFoot(FeatureRole role) {
+  if (role == FeatureRole::LeftFoot) return FeatureRole::RightFoot;
+  if (role == FeatureRole::RightFoot) return FeatureRole::LeftFoot;
+  return role;
+}
+
 }  // namespace
 
 bool hasRole(const TrackLabels& labels, FeatureRole role) {
@@ -44,12 +50,6 @@ void swapHandVerdicts(std::vector<TrackVerdict>& verdicts) {
     std::swap(v.checks[static_cast<std::size_t>(FeatureRole::LeftHand)],
               v.checks[static_cast<std::size_t>(FeatureRole::RightHand)]);
   }
-}
-
-FeatureRole otherFoot(FeatureRole role) {
-  if (role == FeatureRole::LeftFoot) return FeatureRole::RightFoot;
-  if (role == FeatureRole::RightFoot) return FeatureRole::LeftFoot;
-  return role;
 }
 
 void swapFootLabels(TrackLabels& labels) {
@@ -467,16 +467,18 @@ bool TrackClassifier::feetAcross(const std::vector<FeatureRole>& roles, const Fe
                                  const std::vector<Track>& tracks, double size, const Eigen::Vector3d& facing,
                                  const TrackLabels& labels) const {
   if (!features.has_torso) return false;
-  const Track* left = trackOf(labels, tracks, FeatureRole::LeftFoot);
+  const Track* left_foot = trackOf(labels, tracks, FeatureRole::LeftFoot);
   const Track* right_foot = trackOf(labels, tracks, FeatureRole::RightFoot);
-  if (!left || !right_foot || left->state != TrackState::Measured || right_foot->state != TrackState::Measured)
+  if (!left_foot || !right_foot || left_foot->state != TrackState::Measured ||
+      right_foot->state != TrackState::Measured)
     return false;
   // With a head role, the sides wait for the head (as the feet's give-way does).
   const Track* head = trackOf(labels, tracks, FeatureRole::Head);
   if (!head && std::find(roles.begin(), roles.end(), FeatureRole::Head) != roles.end()) return false;
-  const Eigen::Vector3d right = bodyRight(features, head, facing);
+  const Eigen::Vector3d body_right = bodyRight(features, head, facing);
   const double across = kFootClearlyAcross * size;
-  return towardRight(*left, features, right) > across && towardRight(*right_foot, features, right) < -across;
+  return towardRight(*left_foot, features, body_right) > across &&
+         towardRight(*right_foot, features, body_right) < -across;
 }
 
 }  // namespace opensf
