@@ -851,8 +851,8 @@ TEST(SkeletonFitting, TheLowerBodysFeetLabelsGiveWayAcrossTheBody) {
 // The lower body has no head to take its size from; held near the
 // reference body's by the prior, a 1.90 m person was fitted at 0.96
 // (standing: pelvis and hips 13-15 cm low, the torso 17 cm). The feet's
-// geodesic distance from the centre gives the size (pelvis 6.7 cm, hips
-// 5.5-5.7, torso 8.3).
+// geodesic distance from the centre gives the size (pelvis 6.4 cm, hips
+// 5.0-5.1, torso 6.9).
 TEST(SkeletonFitting, TheLowerBodyTakesItsSizeFromTheFeet) {
   for (const JointScore& j : standingLowerBody({"pelvis", "left_hip", "right_hip", "torso"}, 1.90))
     EXPECT_LT(100 * j.meanError(), j.name == "torso" ? 11.0 : 9.0) << j.name;
@@ -862,7 +862,7 @@ TEST(SkeletonFitting, TheLowerBodyTakesItsSizeFromTheFeet) {
 // 1.90 m both labels came out across the body and stayed, since a foot
 // label gives way only to a free foot (standing: left and right foot 30 and
 // 35 cm off). Facing the camera with the toes toward it, the two are
-// exchanged (4.0 and 3.8 cm).
+// exchanged (4.9 and 4.3 cm).
 TEST(SkeletonFitting, TheLowerBodysSwappedFeetAreExchangedFacingTheCamera) {
   for (const JointScore& j : standingLowerBody({"left_foot", "right_foot"}, 1.90))
     EXPECT_LT(100 * j.meanError(), 8.0) << j.name;

@@ -18,7 +18,7 @@ struct FittingParams {
   double ccd_change_thresh = 0.001;
   bool ccd_minimize_size = true;
   double size_prior = 0.3;
-  double feet_size_prior = 1.0;
+  double feet_size_prior = 2.0;
   bool classify_by_motion = false;
   double limb_min_geodesic = 0.35;
   double joint_smoothing = 0.0;

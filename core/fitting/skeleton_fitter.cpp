@@ -536,8 +536,8 @@ void SkeletonFitter::exchangeFeetAcrossTheBody(const FitInput& in, double size, 
 // geodesic path bends with the leg, so the pose changes it little. So
 // without a head the prior is centred on the size the feet's geodesic
 // gives, from the 15th frame with both feet measured on (their labels
-// settled), at fitting.feet_size_prior (1: it is evidence, not a guess; at
-// the reference's 0.3 the seven draws gained nothing). The mean starts at
+// settled), at fitting.feet_size_prior (2: it is evidence, not a guess; at
+// the reference's 0.3 the seven draws gained nothing, at 3 one flipped). The mean starts at
 // the first such frame and takes in 1% per frame after: the first frames
 // (walking in) still weigh 87% at the 15th frame and 37% at the 100th. The
 // size does not change, and raised arms move the body's centre up (at 5%
