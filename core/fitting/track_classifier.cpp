@@ -16,10 +16,20 @@ const Track* findTrack(const std::vector<Track>& tracks, int id) {
   return nullptr;
 }
 
-FeatureRole otherFoot(FeatureRole role) {
-  if (role == FeatureRole::LeftFoot) return FeatureRole::RightFoot;
-  if (role == FeatureRole::RightFoot) return FeatureRole::LeftFoot;
-  return role;
+// `role` with `left` and `right` exchanged (other roles unchanged).
+FeatureRole exchanged(FeatureRole role, FeatureRole left, FeatureRole right) {
+  return role == left ? right : role == right ? left : role;
+}
+
+void exchangeLabels(TrackLabels& labels, FeatureRole left, FeatureRole right) {
+  for (auto& label : labels) label.second = exchanged(label.second, left, right);
+}
+
+void exchangeVerdicts(std::vector<TrackVerdict>& verdicts, FeatureRole left, FeatureRole right) {
+  for (TrackVerdict& v : verdicts) {
+    v.role = exchanged(v.role, left, right);
+    std::swap(v.checks[static_cast<std::size_t>(left)], v.checks[static_cast<std::size_t>(right)]);
+  }
 }
 
 }  // namespace
@@ -34,34 +44,18 @@ const Track* trackOf(const TrackLabels& labels, const std::vector<Track>& tracks
   return nullptr;
 }
 
-FeatureRole otherHand(FeatureRole role) {
-  if (role == FeatureRole::LeftHand) return FeatureRole::RightHand;
-  if (role == FeatureRole::RightHand) return FeatureRole::LeftHand;
-  return role;
-}
+FeatureRole otherHand(FeatureRole role) { return exchanged(role, FeatureRole::LeftHand, FeatureRole::RightHand); }
 
-void swapHandLabels(TrackLabels& labels) {
-  for (auto& label : labels) label.second = otherHand(label.second);
-}
+void swapHandLabels(TrackLabels& labels) { exchangeLabels(labels, FeatureRole::LeftHand, FeatureRole::RightHand); }
 
 void swapHandVerdicts(std::vector<TrackVerdict>& verdicts) {
-  for (TrackVerdict& v : verdicts) {
-    v.role = otherHand(v.role);
-    std::swap(v.checks[static_cast<std::size_t>(FeatureRole::LeftHand)],
-              v.checks[static_cast<std::size_t>(FeatureRole::RightHand)]);
-  }
+  exchangeVerdicts(verdicts, FeatureRole::LeftHand, FeatureRole::RightHand);
 }
 
-void swapFootLabels(TrackLabels& labels) {
-  for (auto& label : labels) label.second = otherFoot(label.second);
-}
+void swapFootLabels(TrackLabels& labels) { exchangeLabels(labels, FeatureRole::LeftFoot, FeatureRole::RightFoot); }
 
 void swapFootVerdicts(std::vector<TrackVerdict>& verdicts) {
-  for (TrackVerdict& v : verdicts) {
-    v.role = otherFoot(v.role);
-    std::swap(v.checks[static_cast<std::size_t>(FeatureRole::LeftFoot)],
-              v.checks[static_cast<std::size_t>(FeatureRole::RightFoot)]);
-  }
+  exchangeVerdicts(verdicts, FeatureRole::LeftFoot, FeatureRole::RightFoot);
 }
 
 namespace {
