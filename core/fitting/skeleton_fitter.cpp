@@ -537,13 +537,14 @@ void SkeletonFitter::exchangeFeetAcrossTheBody(const FitInput& in, double size, 
 // without a head the prior is centred on the size the feet's geodesic
 // gives, from the 15th frame with both feet measured on (their labels
 // settled), at fitting.feet_size_prior (2: it is evidence, not a guess; at
-// the reference's 0.3 the seven draws gained nothing, at 3 one flipped). The mean starts at
-// the first such frame and takes in 1% per frame after: the first frames
-// (walking in) still weigh 87% at the 15th frame and 37% at the 100th. The
-// size does not change, and raised arms move the body's centre up (at 5%
-// per frame arms_up at 1.60 m went 7.2 -> 8.3 cm); a cumulative mean did
-// worse over the seven draws (8.37 against 7.99 cm: 1.60 m's demo flipped
-// its feet at its turn, seed 2's standing clips 0.4-0.7 cm worse).
+// the reference's 0.3 the seven draws gained nothing, at 3 one flipped).
+// The mean starts at the first such frame and takes in 1% per frame after:
+// the first frames (walking in) still weigh 87% at the 15th frame and 37%
+// at the 100th. The size does not change, and raised arms move the body's
+// centre up (at 5% per frame arms_up at 1.60 m went 7.2 -> 8.3 cm); a
+// cumulative mean did worse over the seven draws (at weight 1: 8.37
+// against 7.99 cm; 1.60 m's demo flipped its feet at its turn, seed 2's
+// standing clips 0.4-0.7 cm worse; docs/fitting.md has the table).
 void SkeletonFitter::sizeFromFeet(const FitInput& in, PoseProblem& problem) {
   problem.size_centre = 1.0;
   if (head_role_ || params_.fitting.feet_size_prior <= 0) return;
