@@ -406,7 +406,7 @@ void SkeletonFitter::followCrossedHands(const FitInput& in, SkeletonResult& out)
   const Track* head = trackOf(state_.labels, in.tracks, FeatureRole::Head);
   if (!head) return;
   const Eigen::Vector3d torso = toDouble(in.features.torso);
-  const Eigen::Vector3d right = facing(state_.pose).cross(toDouble(head->position) - torso);
+  const Eigen::Vector3d right = bodyRight(in.features, head, facing(state_.pose));
   if (followHandCrossing(state_.crossing, state_.labels, in.tracks, torso, right, state_.pose[kinematics_->sizeIndex()],
                          facingCamera()))
     swapHandVerdicts(out.verdicts);

@@ -58,16 +58,13 @@ void swapFootVerdicts(std::vector<TrackVerdict>& verdicts) {
   exchangeVerdicts(verdicts, FeatureRole::LeftFoot, FeatureRole::RightFoot);
 }
 
-namespace {
-
-// The person's right across the body (camera frame, not unit): the facing
-// direction crossed with up, the torso -> head line (without a head, the
-// vertical).
 Eigen::Vector3d bodyRight(const FeatureSet& features, const Track* head, const Eigen::Vector3d& facing) {
   const Eigen::Vector3d up =
       head ? (head->position.cast<double>() - features.torso.cast<double>()) : Eigen::Vector3d(0, -1, 0);
   return facing.cross(up);
 }
+
+namespace {
 
 // How far `t` lies toward the person's right of the torso (metres).
 double towardRight(const Track& t, const FeatureSet& features, const Eigen::Vector3d& right) {

@@ -41,6 +41,9 @@ void swapHandVerdicts(std::vector<TrackVerdict>& verdicts);
 // and foot checks exchanged.
 void swapFootLabels(TrackLabels& labels);
 void swapFootVerdicts(std::vector<TrackVerdict>& verdicts);
+// The person's right across the body (camera frame, not unit): `facing`
+// crossed with up, the torso -> head line (without a head, the vertical).
+Eigen::Vector3d bodyRight(const FeatureSet& features, const Track* head, const Eigen::Vector3d& facing);
 
 // What the fitter knows beyond the tracks.
 struct ClassifierCues {
