@@ -297,6 +297,43 @@ TEST(HandLabels, ALostHandsLabelGivesWayOnlyToAHandClearlyOnItsSideAndFarther) {
   EXPECT_EQ(hands({head, lost, track(2, {0.06f, 0.18f, 0}, 30, 1.28f)}, before), before);
 }
 
+// A hand that jumps farther than the search radius (the real stills played
+// one after another) leaves its label on a lost track and comes back as a
+// new one. The label moves on to it once it is old enough, without waiting
+// for the lost track to expire: a hand born since the loss, clearly on its
+// side as the fit faces and as if facing the camera, about as far along the
+// body. Not to a track older than the loss, nor while the fit is turned
+// away, nor to one on the side only as a yawed fit sees it.
+TEST(HandLabels, ALostHandsLabelMovesOnToAHandBornSinceOnItsSide) {
+  Track lost = track(1, {0.42f, -0.45f, -0.2f}, 30, 0.84f);
+  lost.state = TrackState::Extrapolated;
+  lost.lost_frames = 5;
+  const Track head = track(9, {0, -0.7f, 0});
+  const TrackLabels before = {{9, Role::Head}, {1, Role::LeftHand}};
+  const Track reborn = track(2, {0.25f, -0.1f, -0.3f}, 5, 0.86f);
+  const Classified moved = classify(classifier(), "simple", {head, lost, reborn}, torsoOnly(), before);
+  EXPECT_EQ(roleOf(moved.labels, 2), Role::LeftHand);
+  EXPECT_EQ(roleOf(moved.labels, 1), Role::None);
+  EXPECT_EQ(moved.check(2, Role::LeftHand).reason, VerdictReason::Chosen);
+  EXPECT_EQ(moved.check(1, Role::LeftHand).reason, VerdictReason::RoleTaken);
+  EXPECT_EQ(moved.check(1, Role::LeftHand).other, 2);
+
+  const Track older = track(2, {0.25f, -0.1f, -0.3f}, 6, 0.86f);
+  EXPECT_EQ(hands({head, lost, older}, before), before);
+  EXPECT_EQ(hands({head, lost, track(2, {0.25f, -0.1f, -0.3f}, 5, 0.6f)}, before), before);  // nearer the centre
+  ClassifierCues turned;
+  turned.facing_camera = false;
+  EXPECT_EQ(classify(classifier(), "simple", {head, lost, reborn}, torsoOnly(), before, turned).labels, before);
+  // Fitted 40 degrees round, a hand 5 cm left of the torso and 0.4 m in
+  // front lies clearly on the left as the fit faces, not facing the camera.
+  const double yaw = 40 * std::numbers::pi / 180;
+  const Eigen::Vector3d yawed(-std::sin(yaw), 0, -std::cos(yaw));
+  const Track in_front = track(2, {0.05f, -0.1f, -0.4f}, 5, 0.86f);
+  EXPECT_EQ(classify(classifier(), "simple", {head, lost, in_front}, torsoOnly(), before, {}, yawed).labels, before);
+  EXPECT_EQ(roleOf(classify(classifier(), "simple", {head, lost, reborn}, torsoOnly(), before, {}, yawed).labels, 2),
+            Role::LeftHand);
+}
+
 // With a wider tracking.search_radius the tracker can move a hand's id to a
 // foot: a hand label on a track far below the hands' height limit is dropped.
 TEST(HandLabels, AHandLabelOnAFootIsDropped) {

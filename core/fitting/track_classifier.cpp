@@ -287,13 +287,19 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   const bool head_role = std::find(roles.begin(), roles.end(), FeatureRole::Head) != roles.end();
   const Eigen::Vector3d right = bodyRight(features, head, facing);
   // How far a track lies on `role`'s side of the body (metres; negative:
-  // across). Crossed hands belong across.
-  const auto sideOf = [&](FeatureRole role, const Track& t) {
-    const double s = towardRight(t, features, right);
+  // across), the person's right being `toward`. Crossed hands belong across.
+  const auto sideAlong = [&](FeatureRole role, const Track& t, const Eigen::Vector3d& toward) {
+    const double s = towardRight(t, features, toward);
     const bool crossed = cues.hands_crossed && (role == FeatureRole::LeftHand || role == FeatureRole::RightHand);
     return isLeft(role) != crossed ? -s : s;
   };
+  const auto sideOf = [&](FeatureRole role, const Track& t) { return sideAlong(role, t, right); };
   const auto sideMatches = [&](FeatureRole role, const Track& t) { return sideOf(role, t) > 0; };
+  // The same as if the person faced the camera square on.
+  const Eigen::Vector3d right_facing_camera = bodyRight(features, head, Eigen::Vector3d(0, 0, -1));
+  const auto sideFacingCamera = [&](FeatureRole role, const Track& t) {
+    return sideAlong(role, t, right_facing_camera);
+  };
   // The side check with its verdict: metres toward the person's right.
   const auto wrongSide = [&](FeatureRole role, const Track& t, Verdicts& v) {
     return v.fails(t, role, !sideMatches(role, t), VerdictReason::WrongSide, towardRight(t, features, right));
@@ -346,6 +352,30 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     if (!held_lost && atShoulder(*held)) {
       std::erase_if(labels, [&](const auto& l) { return l.second == role; });
       continue;
+    }
+    // A lost hand's label moves on to a hand born since it was lost, clearly
+    // on its side both as the fit faces and as if facing the camera square
+    // on (the fit's yaw is unsure while a hand is missing), that reaches
+    // about as far along the body. Left to expire with its track, the label
+    // stayed tracking.lifespan frames where the hand was last seen (the real
+    // stills played one after another: each switch, both hands 10 frames
+    // inferred off their fists, now 4). A track older than the loss is
+    // another part of the body.
+    if (held_lost && cues.facing_camera) {
+      const Track* heir = nullptr;
+      for (const auto& t : tracks) {
+        if (!handCandidate(role, t, silent) || t.age > held->lost_frames || sideOf(role, t) <= across ||
+            sideFacingCamera(role, t) <= across || t.geodesic <= held->geodesic - across)
+          continue;
+        if (!heir || t.geodesic > heir->geodesic) heir = &t;
+      }
+      if (heir) {
+        for (auto& label : labels)
+          if (label.second == role) label.first = heir->id;
+        why.qualified(*heir, role, VerdictRanking::FarthestAlongBody, heir->geodesic, limb_geodesic);
+        why.ranked(role, heir);
+        continue;
+      }
     }
     const bool held_across = sideOf(role, *held) < -across;
     const bool better_waits = std::any_of(tracks.begin(), tracks.end(), [&](const Track& t) {
