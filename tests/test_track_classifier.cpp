@@ -302,8 +302,8 @@ TEST(HandLabels, ALostHandsLabelGivesWayOnlyToAHandClearlyOnItsSideAndFarther) {
 // new one. The label moves on to it once it is old enough, without waiting
 // for the lost track to expire: a hand born since the loss, clearly on its
 // side as the fit faces and as if facing the camera, about as far along the
-// body. Not to a track older than the loss, nor while the fit is turned
-// away, nor to one on the side only as a yawed fit sees it.
+// body. Not to a track older than the loss, nor to one on the side only as
+// the fit sees it (turned round, or yawed with the hand far in front).
 TEST(HandLabels, ALostHandsLabelMovesOnToAHandBornSinceOnItsSide) {
   Track lost = track(1, {0.42f, -0.45f, -0.2f}, 30, 0.84f);
   lost.state = TrackState::Extrapolated;
@@ -321,9 +321,11 @@ TEST(HandLabels, ALostHandsLabelMovesOnToAHandBornSinceOnItsSide) {
   const Track older = track(2, {0.25f, -0.1f, -0.3f}, 6, 0.86f);
   EXPECT_EQ(hands({head, lost, older}, before), before);
   EXPECT_EQ(hands({head, lost, track(2, {0.25f, -0.1f, -0.3f}, 5, 0.6f)}, before), before);  // nearer the centre
-  ClassifierCues turned;
-  turned.facing_camera = false;
-  EXPECT_EQ(classify(classifier(), "simple", {head, lost, reborn}, torsoOnly(), before, turned).labels, before);
+  // Fitted with the back to the camera the fit's sides and the camera's
+  // disagree: the left label stays (the new track is the free right hand).
+  const TrackLabels back = classify(classifier(), "simple", {head, lost, reborn}, torsoOnly(), before, {}, {0, 0, 1}).labels;
+  EXPECT_EQ(roleOf(back, 1), Role::LeftHand);
+  EXPECT_EQ(roleOf(back, 2), Role::RightHand);
   // Fitted 40 degrees round, a hand 5 cm left of the torso and 0.4 m in
   // front lies clearly on the left as the fit faces, not facing the camera.
   const double yaw = 40 * std::numbers::pi / 180;
@@ -332,6 +334,11 @@ TEST(HandLabels, ALostHandsLabelMovesOnToAHandBornSinceOnItsSide) {
   EXPECT_EQ(classify(classifier(), "simple", {head, lost, in_front}, torsoOnly(), before, {}, yawed).labels, before);
   EXPECT_EQ(roleOf(classify(classifier(), "simple", {head, lost, reborn}, torsoOnly(), before, {}, yawed).labels, 2),
             Role::LeftHand);
+  // Fitted 40 degrees the other way, one 25 cm left and 0.2 m in front lies
+  // clearly left facing the camera, only 6 cm left as the fit faces.
+  const Eigen::Vector3d other_way(std::sin(yaw), 0, -std::cos(yaw));
+  const Track barely = track(2, {0.25f, -0.1f, -0.2f}, 5, 0.86f);
+  EXPECT_EQ(classify(classifier(), "simple", {head, lost, barely}, torsoOnly(), before, {}, other_way).labels, before);
 }
 
 // With a wider tracking.search_radius the tracker can move a hand's id to a

@@ -355,13 +355,15 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     }
     // A lost hand's label moves on to a hand born since it was lost, clearly
     // on its side both as the fit faces and as if facing the camera square
-    // on (the fit's yaw is unsure while a hand is missing), that reaches
-    // about as far along the body. Left to expire with its track, the label
-    // stayed tracking.lifespan frames where the hand was last seen (the real
-    // stills played one after another: each switch, both hands 10 frames
-    // inferred off their fists, now 4). A track older than the loss is
+    // on, that reaches about as far along the body. Both sides are asked:
+    // the fit's yaw is itself unsure while a hand is missing (it stood 45
+    // degrees round after a switch of the real stills), and the camera's
+    // is wrong side-on. Left to expire with its track, the label stayed
+    // tracking.lifespan frames where the hand was last seen (the real stills
+    // played one after another: at each switch both hands 10 frames inferred
+    // off their fists, now 4). A track older than the loss is taken for
     // another part of the body.
-    if (held_lost && cues.facing_camera) {
+    if (held_lost) {
       const Track* heir = nullptr;
       for (const auto& t : tracks) {
         if (!handCandidate(role, t, silent) || t.age > held->lost_frames || sideOf(role, t) <= across ||
