@@ -302,8 +302,9 @@ TEST(HandLabels, ALostHandsLabelGivesWayOnlyToAHandClearlyOnItsSideAndFarther) {
 // new one. The label moves on to it once it is old enough, without waiting
 // for the lost track to expire: a hand born since the loss, clearly on its
 // side as the fit faces and as if facing the camera, about as far along the
-// body. Not to a track older than the loss, nor to one on the side only as
-// the fit sees it (turned round, or yawed with the hand far in front).
+// body. Not to a track older than the loss, nor to one clearly on its side
+// only as the fit sees it (turned round; yawed, the hand far in front) or
+// only as the camera sees it (yawed the other way).
 TEST(HandLabels, ALostHandsLabelMovesOnToAHandBornSinceOnItsSide) {
   Track lost = track(1, {0.42f, -0.45f, -0.2f}, 30, 0.84f);
   lost.state = TrackState::Extrapolated;
@@ -315,17 +316,19 @@ TEST(HandLabels, ALostHandsLabelMovesOnToAHandBornSinceOnItsSide) {
   EXPECT_EQ(roleOf(moved.labels, 2), Role::LeftHand);
   EXPECT_EQ(roleOf(moved.labels, 1), Role::None);
   EXPECT_EQ(moved.check(2, Role::LeftHand).reason, VerdictReason::Chosen);
+  EXPECT_EQ(moved.check(2, Role::LeftHand).ranking, VerdictRanking::TookLostLabel);
+  EXPECT_EQ(moved.check(2, Role::LeftHand).other, 1);
   EXPECT_EQ(moved.check(1, Role::LeftHand).reason, VerdictReason::RoleTaken);
   EXPECT_EQ(moved.check(1, Role::LeftHand).other, 2);
 
   const Track older = track(2, {0.25f, -0.1f, -0.3f}, 6, 0.86f);
   EXPECT_EQ(hands({head, lost, older}, before), before);
   EXPECT_EQ(hands({head, lost, track(2, {0.25f, -0.1f, -0.3f}, 5, 0.6f)}, before), before);  // nearer the centre
-  // Fitted with the back to the camera the fit's sides and the camera's
-  // disagree: the left label stays (the new track is the free right hand).
-  const TrackLabels back = classify(classifier(), "simple", {head, lost, reborn}, torsoOnly(), before, {}, {0, 0, 1}).labels;
-  EXPECT_EQ(roleOf(back, 1), Role::LeftHand);
-  EXPECT_EQ(roleOf(back, 2), Role::RightHand);
+  // Fitted with the back to the camera, one clearly on the left as the fit
+  // faces lies on the right facing the camera.
+  const Track across_the_camera = track(2, {-0.25f, -0.1f, -0.3f}, 5, 0.86f);
+  EXPECT_EQ(classify(classifier(), "simple", {head, lost, across_the_camera}, torsoOnly(), before, {}, {0, 0, 1}).labels,
+            before);
   // Fitted 40 degrees round, a hand 5 cm left of the torso and 0.4 m in
   // front lies clearly on the left as the fit faces, not facing the camera.
   const double yaw = 40 * std::numbers::pi / 180;

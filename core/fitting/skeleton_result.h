@@ -80,6 +80,7 @@ enum class VerdictRanking : std::uint8_t {
   NearestInXZ,        // head, geometric rule: value = XZ distance; limit = max XZ distance
   FarthestAlongBody,  // hands, end: value = geodesic distance; limit = the minimum
   Lowest,             // feet: value = metres below the torso; limit = the tolerance
+  TookLostLabel,      // hands, Chosen only: moved on from lost track `other`; value = geodesic, limit = the least it needed
 };
 
 struct RoleCheck {

@@ -97,6 +97,10 @@ constexpr double kClearlyBelow = 0.2;
 // folded high, a hug) is refused too; no clip has that pose, so its cost is
 // not measured.
 constexpr double kAtShoulder = 0.13;
+// A lost hand's label moves on only to a hand reaching about as far along
+// the body: at most this much nearer the centre (metres, reference size).
+// A hand that jumped keeps its arm's length; an elbow is a forearm nearer.
+constexpr double kAboutAsFar = 0.12;
 // A foot this far across the body (metres, reference size) is on the wrong
 // side: feet stand nearer the midline than hands hang.
 constexpr double kFootClearlyAcross = 0.06;
@@ -123,6 +127,12 @@ class Verdicts {
   }
   void setAll(FeatureRole role, VerdictReason reason, int other = -1, double value = 0, double limit = 0) {
     for (const auto& t : tracks_) set(t, role, reason, value, limit, other);
+  }
+  // A lost hand's label moved on to `t` from track `from` (value: its
+  // geodesic, limit: the least it needed).
+  void tookLostLabel(const Track& t, FeatureRole role, double value, double limit, int from) {
+    if (out_) at(t, role) = {VerdictReason::Chosen, VerdictRanking::TookLostLabel, static_cast<float>(value),
+                             static_cast<float>(limit), from};
   }
   // A track that passed every check, with the quantity it is ranked by.
   void qualified(const Track& t, FeatureRole role, VerdictRanking ranking, double value, double limit) {
@@ -285,6 +295,9 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
   // the lower body, the vertical).
   const Track* head = trackOf(labels, tracks, FeatureRole::Head);
   const bool head_role = std::find(roles.begin(), roles.end(), FeatureRole::Head) != roles.end();
+  // Hands wait for the head, one that has lived the head's lifetime (a
+  // younger one may already carry the skeleton: ClassifierCues::waiting).
+  const bool hands_wait = head_role && (!head || head->age < c.head_min_lifetime);
   const Eigen::Vector3d right = bodyRight(features, head, facing);
   // How far a track lies on `role`'s side of the body (metres; negative:
   // across), the person's right being `toward`. Crossed hands belong across.
@@ -356,26 +369,28 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     // A lost hand's label moves on to a hand born since it was lost, clearly
     // on its side both as the fit faces and as if facing the camera square
     // on, that reaches about as far along the body. Both sides are asked:
-    // the fit's yaw is itself unsure while a hand is missing (it stood 45
-    // degrees round after a switch of the real stills), and the camera's
-    // is wrong side-on. Left to expire with its track, the label stayed
+    // the fit's yaw is itself unsure while a hand is missing (it stood 45-50
+    // degrees round after switches of the real stills), and the camera's is
+    // wrong side-on. Left to expire with its track, the label stayed
     // tracking.lifespan frames where the hand was last seen (the real stills
-    // played one after another: at each switch both hands 10 frames inferred
-    // off their fists, now 4). A track older than the loss is taken for
-    // another part of the body.
-    if (held_lost) {
+    // played one after another: both hands 10 frames inferred off their
+    // fists at each switch; docs/fitting.md). A track older than the loss
+    // is taken for another part of the body. Like a new label, it waits for
+    // the head.
+    if (held_lost && !hands_wait) {
+      const double least = held->geodesic - kAboutAsFar * size;
       const Track* heir = nullptr;
       for (const auto& t : tracks) {
         if (!handCandidate(role, t, silent) || t.age > held->lost_frames || sideOf(role, t) <= across ||
-            sideFacingCamera(role, t) <= across || t.geodesic <= held->geodesic - across)
+            sideFacingCamera(role, t) <= across || t.geodesic <= least)
           continue;
         if (!heir || t.geodesic > heir->geodesic) heir = &t;
       }
       if (heir) {
+        const int lost_id = held->id;
         for (auto& label : labels)
           if (label.second == role) label.first = heir->id;
-        why.qualified(*heir, role, VerdictRanking::FarthestAlongBody, heir->geodesic, limb_geodesic);
-        why.ranked(role, heir);
+        why.tookLostLabel(*heir, role, heir->geodesic, least, lost_id);
         continue;
       }
     }
@@ -422,9 +437,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
 
   for (FeatureRole role : {FeatureRole::LeftHand, FeatureRole::RightHand}) {
     if (!wants(role)) continue;
-    // Hands wait for the head, one that has lived the head's lifetime (a
-    // younger one may already carry the skeleton: ClassifierCues::waiting).
-    if (head_role && (!head || head->age < c.head_min_lifetime)) {
+    if (hands_wait) {
       // (value / limit: the young head's age and the lifetime)
       why.setAll(role, VerdictReason::WaitsForHead, -1, head ? head->age : 0, head ? c.head_min_lifetime : 0);
       continue;

@@ -9,7 +9,8 @@
 // right in an unmirrored camera; side-on, the near hand is the side turned
 // toward the camera). Beyond the manual, a hand label gives way when its
 // track is clearly wrong for it (across the body with a free hand waiting on
-// its side, much nearer the centre than a free track, or down at the feet).
+// its side, much nearer the centre than a free track, or down at the feet),
+// and a lost hand's label moves on to a hand born since the loss on its side.
 //
 // The manual's hand and manipulator rules also wait for motion (a summed
 // mean speed). By default (fitting.classify_by_motion off) geometry stands in

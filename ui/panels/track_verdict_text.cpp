@@ -47,6 +47,7 @@ std::string reasonText(const RoleCheck& c) {
         case K::NearestInXZ: return format("track %d is nearer in XZ (%.2f vs %.2f m)", c.other, l, v);
         case K::FarthestAlongBody: return format("track %d is farther along the body (%.2f vs %.2f m)", c.other, l, v);
         case K::Lowest: return format("track %d is lower (%.2f vs %.2f m below the torso)", c.other, l, v);
+        case K::TookLostLabel:
         case K::None: break;
       }
       return format("track %d ranked first", c.other);
@@ -56,6 +57,9 @@ std::string reasonText(const RoleCheck& c) {
         case K::NearestInXZ: return format("nearest track above the torso in XZ (%.2f m, within %.2f)", v, l);
         case K::FarthestAlongBody: return format("farthest along the body on its side (%.2f m, needs %.2f)", v, l);
         case K::Lowest: return format("lowest beneath the torso on its side (%.2f m below it)", v);
+        case K::TookLostLabel:
+          return format("took lost track %d's label: born since, clearly on its side, %.2f m along the body (needs %.2f)",
+                        c.other, v, l);
         case K::None: break;
       }
       return "chosen";
