@@ -458,6 +458,42 @@ TEST(SkeletonFitting, RealFramesGetHeadAndHandsOnTheCorrectSide) {
   }
 }
 
+// The stills played one after another in one pipeline: each switch moves
+// the hands farther than the search radius, and a lost hand's label moves on
+// to the hand's new track once that is old enough (5 frames) instead of
+// waiting for the lost one to expire (10). Checked at the fifth frame after
+// the switches to stills 2-4. After the switch to the fifth the fit stands
+// 48 degrees round and its raised left hand is never labelled
+// (docs/fitting.md), so that still is not checked here.
+TEST(SkeletonFitting, RealStillsInOneFolderGetTheirHandsFiveFramesAfterEachSwitch) {
+  OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
+  std::vector<cv::Mat1w> stills;
+  for (const HandBoxes& boxes : kSkeltrack) stills.push_back(readDepthPng(dir / boxes.file));
+  Pipeline pipeline(ParamSet{}, CameraIntrinsics::kinectV1(stills[0].cols, stills[0].rows));
+  FrameResult r;
+  Frame frame;
+  frame.depth = cv::Mat1w(stills[0].size(), std::uint16_t{0});
+  pipeline.process(frame, r);
+  for (std::size_t s = 0; s < 4; ++s) {
+    for (int i = 1; i <= 15; ++i) {
+      frame.depth = stills[s];
+      ++frame.index;
+      pipeline.process(frame, r);
+      if (s == 0 || i != 5) continue;
+      SCOPED_TRACE(kSkeltrack[s].file);
+      ASSERT_TRUE(r.skeleton.fitted);
+      const auto inside = [&](const char* name, const cv::Rect& box) {
+        const SkeletonJoint* j = r.skeleton.find(name);
+        EXPECT_EQ(j->state, JointState::Tracked) << name;
+        EXPECT_TRUE(box.contains(cv::Point(j->pixel))) << name << " at " << j->pixel << ", expected in " << box;
+      };
+      inside("head", kSkeltrack[s].head);
+      inside("right_hand", kSkeltrack[s].image_left_hand);
+      inside("left_hand", kSkeltrack[s].image_right_hand);
+    }
+  }
+}
+
 // The 2012 behaviour on still people, kept behind fitting.classify_by_motion:
 // the real frame repeated exactly never moves, so its hands are never classified.
 TEST(SkeletonFitting, ManualMotionRuleWaitsForMovement) {
