@@ -183,14 +183,16 @@ bool NearestBodyPoints::topmostNearInCloud(const Eigen::Vector3f& query, Eigen::
   return n > 0;
 }
 
-bool NearestBodyPoints::foremostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point) {
+bool NearestBodyPoints::foremostNearInCloud(const Eigen::Vector3f& query, float reach, Eigen::Vector3f& point) {
   PointIndex& index = cloud();
   const int n = index.nearest(query, kNeighbours, indices_);
+  float nearest = std::numeric_limits<float>::infinity();
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f p = index.point(indices_[i]);
+    nearest = std::min(nearest, (p - query).norm());
     if (i == 0 || p.z() < point.z()) point = p;
   }
-  return n > 0;
+  return n > 0 && nearest <= reach;
 }
 
 }  // namespace opensf

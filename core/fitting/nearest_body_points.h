@@ -94,7 +94,10 @@ class NearestBodyPoints {
   static constexpr float kEndDirectionSpan = 0.05f;
   // The extrapolators' choices among the k nearest cloud points.
   bool topmostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point);
-  bool foremostNearInCloud(const Eigen::Vector3f& query, Eigen::Vector3f& point);
+  // The foremost only when the nearest of them lies within `reach` of the
+  // query (false otherwise): a hand is placed on the body under it, not on
+  // another limb across an empty space.
+  bool foremostNearInCloud(const Eigen::Vector3f& query, float reach, Eigen::Vector3f& point);
 
  private:
   bool meanNearest(PointIndex& index, const Eigen::Vector3f& query, Eigen::Vector3f& mean);

@@ -246,7 +246,11 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
         // body to the foremost of its nearest body points. Only a hand seen
         // before: walking in side-on, the far hand not yet labelled hangs in
         // front of the torso in the pose and went to the near side's points
-        // (synthetic:still, frames 47-50: 57-61 cm off).
+        // (synthetic:still, frames 47-50: 57-61 cm off). And only a hand
+        // over the body (kHandReach): after a jump its place in the pose is
+        // empty, and the right hand went across to the raised left arm (the
+        // real stills, the fourth switch: the fit turned 45-60 degrees round
+        // and the left hand was never labelled).
         const Eigen::Vector3f tip = posed.tip[j].cast<float>();
         const bool seen = (state_.seen_roles >> static_cast<unsigned>(def.role)) & 1u;
         if (def.role == FeatureRole::Head && nearest_.topmostNearInCloud(tip, found)) {
@@ -254,7 +258,8 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
           evidence_[j] = Evidence::Extrapolated;
         } else if ((def.role == FeatureRole::LeftHand || def.role == FeatureRole::RightHand) && seen &&
                    posed.position[j].z() < torso.z() &&
-                   nearest_.foremostNearInCloud(posed.position[j].cast<float>(), found)) {
+                   nearest_.foremostNearInCloud(posed.position[j].cast<float>(),
+                                                static_cast<float>(kHandReach * size), found)) {
           t = {true, false, behindSurface(found, 0.02 * size), kExtrapolatedWeight};
           evidence_[j] = Evidence::Extrapolated;
         }

@@ -117,6 +117,9 @@ class SkeletonFitter {
   // hands are followed through a crossing (hand_crossing.h), the shoulders
   // refuse their bumps as hands, and a protrusion's tip may be a hand.
   static constexpr double kCrossingYaw = 45;
+  // A lost hand is extrapolated only where body points lie within this
+  // distance of it (metres, reference size).
+  static constexpr double kHandReach = 0.2;
   // A standing person's foot (its toes) lies this fraction of their height
   // from the body's centre along the body (sizeFromFeet).
   static constexpr double kFootGeodesicPerHeight = 0.713;
