@@ -12,7 +12,6 @@
 #include <gtest/gtest.h>
 
 #include "core/eval/joint_scoring.h"
-#include "core/fitting/nearest_body_points.h"
 #include "core/fitting/pose_problem.h"
 #include "core/fitting/skeleton_fitter.h"
 #include "core/fitting/skeleton_model.h"
@@ -417,27 +416,6 @@ TEST(SkeletonFitting, HandsInFrontOfTheTorsoAreExtrapolated) {
   }
 }
 
-// A lost hand goes to the foremost of the body points near it, but only
-// where there are body points near it: after a jump its place in the pose
-// can be empty, and the foremost point across the gap was the other arm.
-TEST(Extrapolators, AHandIsPlacedOnlyOnBodyPointsWithinReach) {
-  const CameraIntrinsics camera = CameraIntrinsics::kinectV1(64, 48);
-  cv::Mat1w depth(48, 64, std::uint16_t{0});
-  cv::Mat1b mask(48, 64, std::uint8_t{0});
-  depth(cv::Rect(18, 9, 25, 25)).setTo(2000);  // a patch of body 2 m away
-  mask(cv::Rect(18, 9, 25, 25)).setTo(255);
-  depth(21, 30) = 1900;  // one point 10 cm nearer the camera
-  NearestBodyPoints nearest;
-  nearest.setCloud(depth, mask, cv::countNonZero(mask), camera);
-  const Eigen::Vector3f over_the_body = camera.backProject(30, 21, 1.95f);
-  Eigen::Vector3f found;
-  ASSERT_TRUE(nearest.foremostNearInCloud(over_the_body, 0.2f, found));
-  EXPECT_NEAR(found.z(), 1.9f, 1e-3f);
-  const Eigen::Vector3f above_it = over_the_body + Eigen::Vector3f(0, -0.6f, 0);  // 0.19 m above its top edge
-  EXPECT_FALSE(nearest.foremostNearInCloud(above_it, 0.15f, found));
-  EXPECT_TRUE(nearest.foremostNearInCloud(above_it, 0.3f, found));
-}
-
 struct HandBoxes {
   const char* file;
   cv::Rect head, image_left_hand, image_right_hand;  // hand-labelled (see test_features.cpp)
@@ -480,14 +458,15 @@ TEST(SkeletonFitting, RealFramesGetHeadAndHandsOnTheCorrectSide) {
   }
 }
 
-// The stills played one after another in one pipeline: each switch moves
-// the hands farther than the search radius, and a lost hand's label moves on
-// to the hand's new track once that is old enough (5 frames) instead of
-// waiting for the lost one to expire (10). Checked at the fifth frame after
-// the switches to stills 2-4; the fifth still, whose left hand comes only
-// at its eighth frame, at its last (there the right hand's extrapolator had
-// turned the fit 60 degrees round and the left hand was never labelled).
-TEST(SkeletonFitting, RealStillsInOneFolderGetTheirHandsSoonAfterEachSwitch) {
+// The stills played one after another in one pipeline, as in one folder (an
+// empty frame, then each still 15 times): each switch moves the hands
+// farther than the search radius, and a lost hand's label moves on to the
+// hand's new track once that is old enough (5 frames) instead of waiting for
+// the lost one to expire (10). Checked at the fifth frame after the switches
+// to stills 2-4, and at the last still's last frame: its raised left hand
+// comes only at its eighth (without kHandReach the right hand's extrapolator
+// turned the fit 61 degrees round and the left hand was never labelled).
+TEST(SkeletonFitting, RealStillsPlayedInOnePipelineGetTheirHandsSoonAfterEachSwitch) {
   OPENSF_REQUIRE_REAL_DATA(dir, "skeltrack");
   std::vector<cv::Mat1w> stills;
   for (const HandBoxes& boxes : kSkeltrack) stills.push_back(readDepthPng(dir / boxes.file));
@@ -501,7 +480,8 @@ TEST(SkeletonFitting, RealStillsInOneFolderGetTheirHandsSoonAfterEachSwitch) {
       frame.depth = stills[s];
       ++frame.index;
       pipeline.process(frame, r);
-      if (s == 0 || i != (s == 4 ? 15 : 5)) continue;
+      const bool last = s + 1 == stills.size();
+      if (s == 0 || i != (last ? 15 : 5)) continue;
       SCOPED_TRACE(kSkeltrack[s].file);
       ASSERT_TRUE(r.skeleton.fitted);
       const auto inside = [&](const char* name, const cv::Rect& box) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/fitting/nearest_body_points.h"
+#include "core/fitting/skeleton_fitter.h"
 
 namespace opensf {
 namespace {
@@ -87,6 +88,32 @@ TEST(PointIndex, AFreshPointSetScansAgainAndFewPointsGiveFewNeighbours) {
   EXPECT_TRUE(index.empty());
   EXPECT_EQ(index.nearest({0, 0, 2}, 5, found), 0);
   EXPECT_TRUE(found.empty());
+}
+
+// A lost hand goes to the foremost of the body points near it, but only
+// where there are body points near it (SkeletonFitter::kHandReach): after a
+// jump its place in the pose can be empty, and the foremost point across
+// the gap was the other arm.
+TEST(NearestBodyPoints, ForemostOnlyWithinReach) {
+  const CameraIntrinsics camera = CameraIntrinsics::kinectV1(64, 48);  // 3.5 cm per pixel at 2 m
+  cv::Mat1w depth(48, 64, std::uint16_t{0});
+  cv::Mat1b mask(48, 64, std::uint8_t{0});
+  depth(cv::Rect(18, 9, 25, 25)).setTo(2000);  // a patch of body 2 m away, sampled every 3 pixels
+  mask(cv::Rect(18, 9, 25, 25)).setTo(255);
+  depth(21, 30) = 1900;  // one point 10 cm nearer the camera
+  NearestBodyPoints nearest;
+  nearest.setCloud(depth, mask, cv::countNonZero(mask), camera);
+  const auto reach = static_cast<float>(SkeletonFitter::kHandReach);
+  // Beside the near point: the nearest is the 2 m point under the query,
+  // the foremost of the 5 nearest the near point one sample over.
+  const Eigen::Vector3f over_the_body = camera.backProject(33, 21, 1.97f);
+  Eigen::Vector3f found;
+  ASSERT_TRUE(nearest.foremostNearInCloud(over_the_body, reach, found));
+  EXPECT_NEAR(found.z(), 1.9f, 1e-3f);
+  // 0.28 m from the nearest body point: no place for the hand.
+  const Eigen::Vector3f above_it = camera.backProject(33, 21, 2.0f) + Eigen::Vector3f(0, -0.7f, 0);
+  EXPECT_FALSE(nearest.foremostNearInCloud(above_it, reach, found));
+  EXPECT_TRUE(nearest.foremostNearInCloud(above_it, 2 * reach, found));
 }
 
 }  // namespace

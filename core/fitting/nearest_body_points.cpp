@@ -186,13 +186,13 @@ bool NearestBodyPoints::topmostNearInCloud(const Eigen::Vector3f& query, Eigen::
 bool NearestBodyPoints::foremostNearInCloud(const Eigen::Vector3f& query, float reach, Eigen::Vector3f& point) {
   PointIndex& index = cloud();
   const int n = index.nearest(query, kNeighbours, indices_);
-  float nearest = std::numeric_limits<float>::infinity();
+  float nearest_distance = std::numeric_limits<float>::infinity();
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3f p = index.point(indices_[i]);
-    nearest = std::min(nearest, (p - query).norm());
+    nearest_distance = std::min(nearest_distance, (p - query).norm());
     if (i == 0 || p.z() < point.z()) point = p;
   }
-  return n > 0 && nearest <= reach;
+  return n > 0 && nearest_distance <= reach;
 }
 
 }  // namespace opensf

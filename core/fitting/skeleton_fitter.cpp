@@ -249,8 +249,8 @@ void SkeletonFitter::computeTargets(const FitInput& in, const PosedJoints& posed
         // (synthetic:still, frames 47-50: 57-61 cm off). And only a hand
         // over the body (kHandReach): after a jump its place in the pose is
         // empty, and the right hand went across to the raised left arm (the
-        // real stills, the fourth switch: the fit turned 45-60 degrees round
-        // and the left hand was never labelled).
+        // real stills, the fourth switch: the fit turned 61 degrees round and
+        // the left hand was never labelled).
         const Eigen::Vector3f tip = posed.tip[j].cast<float>();
         const bool seen = (state_.seen_roles >> static_cast<unsigned>(def.role)) & 1u;
         if (def.role == FeatureRole::Head && nearest_.topmostNearInCloud(tip, found)) {
