@@ -369,7 +369,7 @@ void TrackClassifier::classify(const std::vector<FeatureRole>& roles, const Feat
     // A lost hand's label moves on to a hand born since it was lost, clearly
     // on its side both as the fit faces and as if facing the camera square
     // on, that reaches about as far along the body. Both sides are asked:
-    // the fit's yaw is itself unsure while a hand is missing (it stood 45-50
+    // the fit's yaw is itself unsure while a hand is missing (it stood 45-61
     // degrees round after switches of the real stills), and the camera's is
     // wrong side-on. Left to expire with its track, the label stayed
     // tracking.lifespan frames where the hand was last seen (the real stills
