@@ -726,6 +726,38 @@ std::vector<JointScore> handScores(const std::string& clip, const ParamSet& para
   return hands;
 }
 
+// Turning on the spot (synthetic:turn, the back to the camera over frames
+// 160-215), the yaw's window facing the camera stopped the fit side-on at its
+// limit, and it came back round the way it went: the shoulders 20-33 cm off
+// (median), the elbows 9-10. Where the fit stands at its window's limit the
+// pose turned on into the back view is fitted too: 2-3 cm. At 1.80 m the
+// back view had left the hand labels swapped (each hand 55 cm off to the
+// clip's end): the hypothesis facing the camera with them exchanged was
+// held back toward the back view by the pull toward last frame's pose.
+// Anchored at its own start, it wins.
+TEST(SkeletonFitting, TurningOnTheSpotTheFitGoesOnPastSideOn) {
+  JointScorer scorer;
+  test::runPipeline("synthetic:turn", {}, [&](const FrameResult& r) {
+    if (r.index >= 160 && r.skeleton.fitted) scorer.add(r.index, r.skeleton, *r.truth);
+    return r.index < 215;
+  });
+  for (const auto& j : scorer.summary().joints) {
+    if (!j.name.ends_with("_shoulder") && !j.name.ends_with("_elbow")) continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 40);
+    EXPECT_LT(j.medianError(), 0.06);
+  }
+  ParamSet taller;
+  taller.synthetic.height = 1.80;
+  const EvalSummary end = scoreClip("turn", taller, 268);
+  for (const auto& j : end.joints) {
+    if (j.name != "head" && j.name != "left_hand" && j.name != "right_hand") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 15);
+    EXPECT_EQ(j.within10(), 1.0);
+  }
+}
+
 // After the arms uncross (synthetic:cross_arms from frame 215 on, arms hanging):
 // both hands on their own side again. Before the hand-over the right hand
 // was 54 cm off and the left 64 cm.
@@ -788,9 +820,11 @@ TEST(SkeletonFitting, ReachingTowardTheCameraTheHandsKeepTheirSides) {
 // at 1.75 m and seeds 1 and 2 at six other heights. A draw keeps its sides
 // when each hand is seen on more than 60 of frames 128-240 and within 10 cm
 // on more than half of those. Measured: 16 of 24 keep them, the clip's mean
-// error 9.92 cm averaged over the draws (with features.protrusions on: 16 and
-// 9.85 cm, other draws flip). The bounds sit about two spreads lower (a
-// change anywhere reshuffles the tosses: 8 +- 2.3 flips of 24). Before the
+// error 7.66 cm averaged over the draws (9.99 before the fit went on past
+// side-on into the back view, TurningOnTheSpotTheFitGoesOnPastSideOn; with
+// features.protrusions on, in session 13: 16 and 9.85 cm, other draws flip).
+// The bounds sit about two spreads off (a change anywhere reshuffles the
+// tosses: 8 +- 2.3 flips of 24, each some 10 cm over the clip). Before the
 // far shoulder was held only from the front, the turn flipped at four of
 // seven draws (1.80 m: left and right hand within 10 cm in 4% and 0% of
 // frames 128-240; 77% and 61% after).
@@ -825,7 +859,7 @@ TEST(SkeletonFitting, TurningOnTheSpotMostDrawsKeepTheHandsSides) {
     mean_error_sum += scorer.summary().overall.meanError();
   }
   EXPECT_GE(kept, 13) << "of " << draws.size() << " draws; flipped (height/seed):" << flipped;
-  EXPECT_LT(100 * mean_error_sum / static_cast<double>(draws.size()), 11.0);
+  EXPECT_LT(100 * mean_error_sum / static_cast<double>(draws.size()), 9.5);
 }
 
 // Above the manual's 0.3 m search radius the fit fell off a cliff (55 cm

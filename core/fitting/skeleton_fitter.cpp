@@ -398,8 +398,11 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     const double turned = std::abs(pose[yaw_dof_]);
     if (turned >= kTurnedRoundYaw) state_.turned_round = true;
     if (turned < kTurnedYaw) state_.turned_round = false;
+    const bool off_centre = std::abs(pose[yaw_dof_] - state_.heading_centre) >= kCrossingYaw;
+    state_.off_centre_frames = off_centre ? state_.off_centre_frames + 1 : 0;
   }
   tryFacingTheCameraWithHandsSwapped(in, pose, out);
+  turnOnPastSideOn(in, pose, out);
   state_.pose = pose;
   kin.forward(pose, posed_);
   report(in, posed_, out);
@@ -472,6 +475,41 @@ void SkeletonFitter::swapHandLabels(const FitInput& in) {
   buildPath(in, FeatureRole::RightHand);
 }
 
+// A hypothesis is fitted from its own start in the yaw window around
+// `yaw_centre`, anchored there: the pull toward last frame's pose would hold
+// it back to the fit it competes with, up to half a turn away (synthetic:turn
+// at 1.80 m, frames 244-249: facing the camera, the hypothesis scored 6-7
+// times the settled back view's energy after 3 rounds pulled back toward it,
+// and the hands stayed swapped to the clip's end). Returns its data energy;
+// the targets are then its own.
+double SkeletonFitter::fitHypothesis(const FitInput& in, PoseVector& pose, double yaw_centre, SkeletonResult& out) {
+  PoseProblem& problem = *problem_;
+  problem.heading_centre = yaw_centre;
+  pose[yaw_dof_] = nearestTurn(pose[yaw_dof_], yaw_centre);
+  problem.clamp(pose);
+  kept_previous_ = problem.previous;  // assigning reuses the member's storage
+  problem.previous = pose;
+  minimise(in, pose, std::max(params_.fitting.ccd_max_iter, kHypothesisRounds), out);
+  problem.previous = kept_previous_;
+  return dataEnergy(in, pose);
+}
+
+// The fit as it stands, while a hypothesis is tried: its data energy.
+double SkeletonFitter::keepFit(const FitInput& in, const PoseVector& pose, const SkeletonResult& out) {
+  kept_targets_ = problem_->targets;  // assigning reuses the members' storage
+  kept_evidence_ = evidence_;
+  kept_out_energy_ = out.energy;
+  kept_yaw_centre_ = problem_->heading_centre;
+  return dataEnergy(in, pose);
+}
+
+void SkeletonFitter::restoreFit(SkeletonResult& out) {
+  problem_->targets = kept_targets_;
+  evidence_ = kept_evidence_;
+  out.energy = kept_out_energy_;
+  problem_->heading_centre = kept_yaw_centre_;
+}
+
 // A person who turned round (or came back in) ends facing the camera with
 // the hand labels the wrong way round: each label went with its hand while
 // the back was to the camera. The fit then stays turned side-on, one arm
@@ -488,32 +526,60 @@ void SkeletonFitter::swapHandLabels(const FitInput& in) {
 // reaching toward the camera sway the yaw by 30-45 degrees, and the
 // hypothesis with the hands exchanged, arms crossed in front, scored lower
 // there (synthetic:reach_forward: both hands 30 cm off in frames 125-163).
+// A fit with its back to the camera (turnOnPastSideOn) whose toes reach
+// toward it may have taken a front view for a back view: tried there too.
 void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
-  if (yaw_dof_ < 0 || !state_.turned_round || state_.heading_centre != 0 || state_.walk.norm() > kWalkingSpeed)
-    return;
-  const Track* left = trackOf(state_.labels, in.tracks, FeatureRole::LeftHand);
-  const Track* right = trackOf(state_.labels, in.tracks, FeatureRole::RightHand);
-  if (!left || !right || left->state != TrackState::Measured || right->state != TrackState::Measured) return;
+  if (yaw_dof_ < 0 || !state_.turned_round || state_.walk.norm() > kWalkingSpeed) return;
+  if (!bothHandsMeasured(in)) return;
   if (!(toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera)) return;
 
-  kept_targets_ = problem_->targets;  // assigning reuses the members' storage
-  kept_evidence_ = evidence_;
-  const double kept_energy = dataEnergy(in, pose);
-  const float kept_out_energy = out.energy;
+  const double kept_energy = keepFit(in, pose, out);
   swapHandLabels(in);
   PoseVector facing_camera = pose;
   facing_camera[yaw_dof_] = 0;
-  minimise(in, facing_camera, std::max(params_.fitting.ccd_max_iter, kSwappedHandsRounds), out);
-  if (dataEnergy(in, facing_camera) < kClearlyLowerEnergy * kept_energy) {
+  if (fitHypothesis(in, facing_camera, 0, out) < kClearlyLowerEnergy * kept_energy) {
     pose = facing_camera;  // the targets are this pose's (dataEnergy found them)
     swapHandVerdicts(out.verdicts);
     state_.crossing = {};  // the labels now go by their sides
+    state_.heading_centre = 0;
     return;
   }
   swapHandLabels(in);
-  problem_->targets = kept_targets_;
-  evidence_ = kept_evidence_;
-  out.energy = kept_out_energy;
+  restoreFit(out);
+}
+
+// A person turning on the spot goes on past side-on, where the yaw's window
+// (facing the camera, or the back to it: updateHeading) stops the fit:
+// through synthetic:turn's back view the fit stood side-on at its limit, the
+// shoulders 20-37 cm off, and came back round the way it went. So where the
+// fit stands at its window's limit, having turned there (kTurningFrames),
+// standing and both hands measured, the pose turned on into the other window
+// (from its middle: the back view, or facing the camera) is fitted too, and
+// the one with clearly less energy stays, the window with it. Not into the
+// back view while the toes reach toward the camera: the person faces it.
+void SkeletonFitter::turnOnPastSideOn(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
+  if (yaw_dof_ < 0 || state_.walk.norm() > kWalkingSpeed) return;
+  const double centre = state_.heading_centre;
+  const double off = pose[yaw_dof_] - centre;
+  if (std::abs(off) < kAtYawLimit || state_.off_centre_frames < kTurningFrames || !bothHandsMeasured(in)) return;
+  const double other = centre == 0 ? std::copysign(180.0, off) : 0.0;
+  if (other != 0 && toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera) return;
+
+  const double kept_energy = keepFit(in, pose, out);
+  PoseVector turned = pose;
+  turned[yaw_dof_] = other;
+  if (fitHypothesis(in, turned, other, out) < kClearlyLowerEnergy * kept_energy) {
+    pose = turned;
+    state_.heading_centre = other;
+    return;
+  }
+  restoreFit(out);
+}
+
+bool SkeletonFitter::bothHandsMeasured(const FitInput& in) const {
+  const Track* left = trackOf(state_.labels, in.tracks, FeatureRole::LeftHand);
+  const Track* right = trackOf(state_.labels, in.tracks, FeatureRole::RightHand);
+  return left && right && left->state == TrackState::Measured && right->state == TrackState::Measured;
 }
 
 // Both foot labels across the body: given walking in side-on (the lower
