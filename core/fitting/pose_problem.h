@@ -59,7 +59,7 @@ class PoseProblem {
   double heading_weight = 0;
   // The half turn the root's yaw may take (dof `heading_dof`): its limits,
   // +-90 degrees, around this centre. 0 faces the camera; +-180 turns the
-  // back to it (a person walking away).
+  // back to it (a person walking away or turning on the spot: SkeletonFitter).
   double heading_centre = 0;
 
   int residualCount() const;

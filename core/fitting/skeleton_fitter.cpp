@@ -166,7 +166,8 @@ void SkeletonFitter::updateWalk(const FeatureSet& features, const std::optional<
 // The root yaw's window and the walking heading's pull. The window turns
 // round (the back to the camera) once the body has walked away for
 // kAwayFrames frames in a row with the fit already turned side-on, and back
-// when it walks toward the camera or across. Walking, the body keeps its
+// when it walks toward the camera or across (standing, the two hypotheses
+// turn it too: turnOnPastSideOn, tryFacingTheCameraWithHandsSwapped). Walking, the body keeps its
 // height; a squat or a bend also moves the points' mean back (synthetic:demo's
 // squat read as walking away and turned a person facing the camera round).
 void SkeletonFitter::updateHeading(PoseProblem& problem) {
@@ -187,7 +188,7 @@ void SkeletonFitter::updateHeading(PoseProblem& problem) {
     centre = 0;
   if (centre != state_.heading_centre) {
     state_.pose[yaw_dof_] = nearestTurn(state_.pose[yaw_dof_], centre);
-    state_.heading_centre = centre;
+    setHeadingCentre(centre);
   }
   problem.heading_centre = state_.heading_centre;
   problem.clamp(state_.pose);
@@ -398,7 +399,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
     const double turned = std::abs(pose[yaw_dof_]);
     if (turned >= kTurnedRoundYaw) state_.turned_round = true;
     if (turned < kTurnedYaw) state_.turned_round = false;
-    const bool off_centre = std::abs(pose[yaw_dof_] - state_.heading_centre) >= kCrossingYaw;
+    const bool off_centre = std::abs(pose[yaw_dof_] - state_.heading_centre) >= kTurningYaw;
     state_.off_centre_frames = off_centre ? state_.off_centre_frames + 1 : 0;
   }
   tryFacingTheCameraWithHandsSwapped(in, pose, out);
@@ -475,39 +476,44 @@ void SkeletonFitter::swapHandLabels(const FitInput& in) {
   buildPath(in, FeatureRole::RightHand);
 }
 
-// A hypothesis is fitted from its own start in the yaw window around
-// `yaw_centre`, anchored there: the pull toward last frame's pose would hold
-// it back to the fit it competes with, up to half a turn away (synthetic:turn
-// at 1.80 m, frames 244-249: facing the camera, the hypothesis scored 6-7
-// times the settled back view's energy after 3 rounds pulled back toward it,
-// and the hands stayed swapped to the clip's end). Returns its data energy;
-// the targets are then its own.
-double SkeletonFitter::fitHypothesis(const FitInput& in, PoseVector& pose, double yaw_centre, SkeletonResult& out) {
+// The yaw window's centre; a new window starts the count of frames off it.
+void SkeletonFitter::setHeadingCentre(double centre) {
+  state_.heading_centre = centre;
+  state_.off_centre_frames = 0;
+}
+
+// A hypothesis (in hypothesis_pose_) is fitted from its start in the yaw
+// window around `heading_centre`, anchored there: the pull toward last
+// frame's pose would hold it back to the fit it competes with, up to half a
+// turn away (synthetic:turn at 1.80 m, frames 244-249: facing the camera, the
+// hypothesis scored 6-7 times the settled back view's energy after 3 rounds
+// pulled back toward it, and the hands stayed swapped to the clip's end).
+// Returns its data energy; the targets are then its own.
+double SkeletonFitter::fitHypothesis(const FitInput& in, double heading_centre, SkeletonResult& out) {
   PoseProblem& problem = *problem_;
-  problem.heading_centre = yaw_centre;
-  pose[yaw_dof_] = nearestTurn(pose[yaw_dof_], yaw_centre);
+  PoseVector& pose = hypothesis_pose_;
+  problem.heading_centre = heading_centre;
   problem.clamp(pose);
-  kept_previous_ = problem.previous;  // assigning reuses the member's storage
+  kept_previous_ = problem.previous;  // assigning reuses the members' storage
   problem.previous = pose;
   minimise(in, pose, std::max(params_.fitting.ccd_max_iter, kHypothesisRounds), out);
   problem.previous = kept_previous_;
   return dataEnergy(in, pose);
 }
 
-// The fit as it stands, while a hypothesis is tried: its data energy.
-double SkeletonFitter::keepFit(const FitInput& in, const PoseVector& pose, const SkeletonResult& out) {
+// The fit as it stands, kept while a hypothesis is tried.
+void SkeletonFitter::saveFit(const SkeletonResult& out) {
   kept_targets_ = problem_->targets;  // assigning reuses the members' storage
   kept_evidence_ = evidence_;
   kept_out_energy_ = out.energy;
-  kept_yaw_centre_ = problem_->heading_centre;
-  return dataEnergy(in, pose);
+  kept_heading_centre_ = problem_->heading_centre;
 }
 
 void SkeletonFitter::restoreFit(SkeletonResult& out) {
   problem_->targets = kept_targets_;
   evidence_ = kept_evidence_;
   out.energy = kept_out_energy_;
-  problem_->heading_centre = kept_yaw_centre_;
+  problem_->heading_centre = kept_heading_centre_;
 }
 
 // A person who turned round (or came back in) ends facing the camera with
@@ -526,22 +532,24 @@ void SkeletonFitter::restoreFit(SkeletonResult& out) {
 // reaching toward the camera sway the yaw by 30-45 degrees, and the
 // hypothesis with the hands exchanged, arms crossed in front, scored lower
 // there (synthetic:reach_forward: both hands 30 cm off in frames 125-163).
-// A fit with its back to the camera (turnOnPastSideOn) whose toes reach
-// toward it may have taken a front view for a back view: tried there too.
+// A fit with its back to the camera (walking away, or turnOnPastSideOn)
+// whose toes reach toward it, standing, may have taken a front view for a
+// back view: tried there too.
 void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
   if (yaw_dof_ < 0 || !state_.turned_round || state_.walk.norm() > kWalkingSpeed) return;
   if (!bothHandsMeasured(in)) return;
   if (!(toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera)) return;
 
-  const double kept_energy = keepFit(in, pose, out);
+  saveFit(out);
+  const double kept_energy = dataEnergy(in, pose);
   swapHandLabels(in);
-  PoseVector facing_camera = pose;
-  facing_camera[yaw_dof_] = 0;
-  if (fitHypothesis(in, facing_camera, 0, out) < kClearlyLowerEnergy * kept_energy) {
-    pose = facing_camera;  // the targets are this pose's (dataEnergy found them)
+  hypothesis_pose_ = pose;  // assigning reuses the member's storage
+  hypothesis_pose_[yaw_dof_] = 0;
+  if (fitHypothesis(in, 0, out) < kClearlyLowerEnergy * kept_energy) {
+    pose = hypothesis_pose_;  // the targets are this pose's (dataEnergy found them)
     swapHandVerdicts(out.verdicts);
     state_.crossing = {};  // the labels now go by their sides
-    state_.heading_centre = 0;
+    setHeadingCentre(0);
     return;
   }
   swapHandLabels(in);
@@ -551,26 +559,33 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
 // A person turning on the spot goes on past side-on, where the yaw's window
 // (facing the camera, or the back to it: updateHeading) stops the fit:
 // through synthetic:turn's back view the fit stood side-on at its limit, the
-// shoulders 20-37 cm off, and came back round the way it went. So where the
+// shoulders 20-33 cm off, and came back round the way it went. So where the
 // fit stands at its window's limit, having turned there (kTurningFrames),
 // standing and both hands measured, the pose turned on into the other window
 // (from its middle: the back view, or facing the camera) is fitted too, and
 // the one with clearly less energy stays, the window with it. Not into the
 // back view while the toes reach toward the camera: the person faces it.
+// Back facing the camera, the fit has followed the turn: the labels are the
+// hands' own, so the swapped-hands hypothesis waits for another turn.
 void SkeletonFitter::turnOnPastSideOn(const FitInput& in, PoseVector& pose, SkeletonResult& out) {
   if (yaw_dof_ < 0 || state_.walk.norm() > kWalkingSpeed) return;
+  const PoseProblem& problem = *problem_;
+  const double yaw = pose[yaw_dof_];
+  const bool at_max = yaw >= problem.dofMax(yaw_dof_) - kNearYawLimit;
+  const bool at_min = yaw <= problem.dofMin(yaw_dof_) + kNearYawLimit;
+  if ((!at_max && !at_min) || state_.off_centre_frames < kTurningFrames || !bothHandsMeasured(in)) return;
   const double centre = state_.heading_centre;
-  const double off = pose[yaw_dof_] - centre;
-  if (std::abs(off) < kAtYawLimit || state_.off_centre_frames < kTurningFrames || !bothHandsMeasured(in)) return;
-  const double other = centre == 0 ? std::copysign(180.0, off) : 0.0;
-  if (other != 0 && toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera) return;
+  const double other_centre = centre == 0 ? (at_max ? 180.0 : -180.0) : 0.0;
+  if (other_centre != 0 && toeReach(in.segment.points, shin_depths_, foot_depths_) > kToesTowardCamera) return;
 
-  const double kept_energy = keepFit(in, pose, out);
-  PoseVector turned = pose;
-  turned[yaw_dof_] = other;
-  if (fitHypothesis(in, turned, other, out) < kClearlyLowerEnergy * kept_energy) {
-    pose = turned;
-    state_.heading_centre = other;
+  saveFit(out);
+  const double kept_energy = dataEnergy(in, pose);
+  hypothesis_pose_ = pose;  // assigning reuses the member's storage
+  hypothesis_pose_[yaw_dof_] = other_centre;
+  if (fitHypothesis(in, other_centre, out) < kClearlyLowerEnergy * kept_energy) {
+    pose = hypothesis_pose_;
+    setHeadingCentre(other_centre);
+    if (other_centre == 0) state_.turned_round = false;
     return;
   }
   restoreFit(out);

@@ -45,8 +45,9 @@ struct FitterState {
   Eigen::Vector3f torso{0, 0, 0};
   Eigen::Vector2f walk{0, 0};
   // The centre of the root yaw's half turn: 0 facing the camera, +-180 with
-  // the back to it (set by walking away or turning on past side-on, cleared
-  // by walking toward or across, turning on, or facing the camera again).
+  // the back to it: set by walking away or by turning on past side-on
+  // (turnOnPastSideOn), cleared by walking toward the camera or across, by
+  // turning on again, or by the swapped-hands hypothesis winning.
   double heading_centre = 0;
   // The body's motion (the mean of the user's points): on the floor (x, z)
   // and in height, metres per frame, smoothed; frames walking away in a row.
@@ -56,7 +57,7 @@ struct FitterState {
   float body_rise = 0;
   int away_frames = 0;
   bool turned_round = false;  // turned kTurnedRoundYaw since it last faced the camera
-  int off_centre_frames = 0;  // frames in a row the fit stood kCrossingYaw or more off its yaw window's centre
+  int off_centre_frames = 0;  // frames in a row the fit stood kTurningYaw or more off its yaw window's centre
   HandCrossingState crossing;  // hands crossed in front of the body
   // Both shoulders were reported tracked (their targets within
   // kSupportedDistance) on the last frame: their bumps can be told from hands.
@@ -105,22 +106,25 @@ class SkeletonFitter {
   static constexpr int kAwayFrames = 8;
   static constexpr double kTurnedAway = 70;
   static constexpr double kWalkingRise = 0.5;
-  // The hypothesis facing the camera with the hand labels exchanged is tried
-  // when the fit is turned at least kTurnedYaw (degrees), has turned at least
-  // kTurnedRoundYaw since it last faced the camera (within kTurnedYaw), and
-  // the toes reach this far toward the camera (metres). A hypothesis (that
-  // one, or turned on past side-on) stays when its energy is below this
-  // share of the fit's; it gets at least this many rounds.
+  // The hypothesis facing the camera with the hand labels exchanged is tried,
+  // standing with both hands measured, when the fit is turned at least
+  // kTurnedYaw (degrees), has turned at least kTurnedRoundYaw since it last
+  // faced the camera (within kTurnedYaw), and the toes reach this far toward
+  // the camera (metres; turnOnPastSideOn does not turn into the back view
+  // then). A hypothesis (that one, or turned on past side-on) stays when its
+  // data energy is below this share of the fit's; it gets at least this
+  // many rounds.
   static constexpr double kTurnedYaw = 20;
   static constexpr double kTurnedRoundYaw = 70;
   static constexpr double kToesTowardCamera = 0.055;
   static constexpr double kClearlyLowerEnergy = 0.8;
   static constexpr int kHypothesisRounds = 3;
-  // The fit may turn on past side-on when it stands within this many degrees
-  // of its yaw window's centre +-90 (the limit), having stood kCrossingYaw or
-  // more off the centre for this many frames in a row: a turn, not a jump (a
+  // The fit may turn on past side-on when its yaw stands within this many
+  // degrees of its window's limit, having stood kTurningYaw or more off the
+  // window's centre for kTurningFrames frames in a row: a turn, not a jump (a
   // deep squat threw the yaw 60 degrees in 3 frames, synthetic:squat at seed 3).
-  static constexpr double kAtYawLimit = 88;
+  static constexpr double kNearYawLimit = 2;
+  static constexpr double kTurningYaw = 45;
   static constexpr int kTurningFrames = 10;
   // The fit faces the camera within this many degrees (facingCamera()):
   // hands are followed through a crossing (hand_crossing.h), the shoulders
@@ -159,11 +163,12 @@ class SkeletonFitter {
   void followCrossedHands(const FitInput& in, SkeletonResult& out);
   void tryFacingTheCameraWithHandsSwapped(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   void turnOnPastSideOn(const FitInput& in, PoseVector& pose, SkeletonResult& out);
-  // Another hypothesis of the pose: fitHypothesis fits it; keepFit and
-  // restoreFit keep and put back the fit it competes with.
-  double fitHypothesis(const FitInput& in, PoseVector& pose, double yaw_centre, SkeletonResult& out);
-  double keepFit(const FitInput& in, const PoseVector& pose, const SkeletonResult& out);
+  // Another hypothesis of the pose, in hypothesis_pose_: fitHypothesis fits
+  // it; saveFit and restoreFit keep and put back the fit it competes with.
+  double fitHypothesis(const FitInput& in, double heading_centre, SkeletonResult& out);
+  void saveFit(const SkeletonResult& out);
   void restoreFit(SkeletonResult& out);
+  void setHeadingCentre(double centre);
   bool bothHandsMeasured(const FitInput& in) const;
   void report(const FitInput& in, const PosedJoints& posed, SkeletonResult& out);
   int pathSlot(FeatureRole role) const { return static_cast<int>(role); }
@@ -191,8 +196,9 @@ class SkeletonFitter {
   std::vector<JointTarget> kept_targets_;          // the fit kept while another hypothesis is tried
   std::vector<Evidence> kept_evidence_;
   float kept_out_energy_ = 0;
-  double kept_yaw_centre_ = 0;
+  double kept_heading_centre_ = 0;
   PoseVector kept_previous_;
+  PoseVector hypothesis_pose_;
   FitterState state_;
 };
 
