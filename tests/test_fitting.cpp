@@ -734,16 +734,18 @@ std::vector<JointScore> handScores(const std::string& clip, const ParamSet& para
 // round with it: 1.8-2.5 cm.
 TEST(SkeletonFitting, TurningOnTheSpotTheFitGoesOnPastSideOn) {
   JointScorer scorer;
-  int back_view = 0, turned_window = 0;
+  int back_view = 0, turned_window = 0, facing_away = 0;
   test::runPipeline("synthetic:turn", {}, [&](const FrameResult& r) {
     if (r.index >= 160 && r.skeleton.fitted) scorer.add(r.index, r.skeleton, *r.truth);
     if (r.index >= 170 && r.index <= 205) {
       ++back_view;
       turned_window += std::abs(r.skeleton.yaw_window_centre) == 180;
+      facing_away += std::abs(r.skeleton.yaw) > 135;  // the person: 142-180 degrees round
     }
     return r.index < 215;
   });
   EXPECT_GT(turned_window, back_view * 9 / 10) << "of " << back_view << " frames";
+  EXPECT_GT(facing_away, back_view * 9 / 10) << "of " << back_view << " frames";
   for (const auto& j : scorer.summary().joints) {
     if (!j.name.ends_with("_shoulder") && !j.name.ends_with("_elbow")) continue;
     SCOPED_TRACE(j.name);

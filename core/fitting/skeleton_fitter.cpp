@@ -314,6 +314,7 @@ void SkeletonFitter::process(const FitInput& in, SkeletonResult& out) {
   out.pose.clear();
   out.energy = 0;
   out.yaw_window_centre = 0;
+  out.yaw = 0;
   out.iterations = 0;
   out.joints = unfitted_joints_;  // names and bones; assigning reuses the storage
 
@@ -704,6 +705,7 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
   out.pose.assign(state_.pose.data(), state_.pose.data() + state_.pose.size());  // reuses the storage
   out.size = static_cast<float>(state_.pose[kinematics_->sizeIndex()]);
   out.yaw_window_centre = static_cast<float>(state_.heading_centre);
+  if (yaw_dof_ >= 0) out.yaw = static_cast<float>(nearestTurn(state_.pose[yaw_dof_], 0));
   out.fitted = true;
 }
 

@@ -168,6 +168,26 @@ void View3DPanel::drawContents(UiContext& ctx) {
     std::snprintf(floor_label, sizeof floor_label, "floor: grid 1.2 m below (not fitted)");
   list->AddText(ImVec2(origin.x + 6, origin.y + static_cast<float>(height) - ImGui::GetTextLineHeight() - 4),
                 fitted_floor_ ? IM_COL32(140, 220, 160, 255) : IM_COL32(170, 170, 180, 255), floor_label);
+  // How the skeleton is fitted: where it faces, its yaw window, size, energy.
+  if (ctx.result && ctx.result->skeleton.fitted)
+    list->AddText(ImVec2(origin.x + 6, origin.y + 4), IM_COL32(200, 200, 210, 255), fitSummary(ctx.result->skeleton).c_str());
+}
+
+std::string View3DPanel::fitSummary(const SkeletonResult& skeleton) {
+  const double yaw = skeleton.yaw;
+  char facing[48];
+  if (std::abs(yaw) < 10)
+    std::snprintf(facing, sizeof facing, "facing the camera");
+  else if (std::abs(yaw) > 170)
+    std::snprintf(facing, sizeof facing, "back to the camera");
+  else
+    std::snprintf(facing, sizeof facing, "turned %.0f deg to image %s", std::abs(yaw), yaw > 0 ? "left" : "right");
+  char text[192];
+  std::snprintf(text, sizeof text, "%.*s: %s%s\nsize %.2f, energy %.4f (%d iterations)",
+                static_cast<int>(skeleton.model.size()), skeleton.model.data(), facing,
+                skeleton.yaw_window_centre != 0 ? ", window turned" : "", skeleton.size, skeleton.energy,
+                skeleton.iterations);
+  return text;
 }
 
 void View3DPanel::updateCloud(const std::shared_ptr<const FrameResult>& result) {

@@ -7,7 +7,9 @@
 // cloud from beside the camera. The fitted skeleton (when there is one) is
 // drawn in the cloud: bones, joints as crosses coloured by state and, on
 // request, each joint's allowed range per rotation (arcs from the model's
-// limits, swept by the bone it moves).
+// limits, swept by the bone it moves), and, top left, how it is fitted:
+// where it faces, whether its yaw window is turned round, its size and
+// energy.
 #include <memory>
 #include <string>
 #include <string_view>
@@ -54,6 +56,7 @@ class View3DPanel final : public Panel {
   void handleMouse(ImVec2 size);
   void render(int width, int height);
   void fitView();
+  static std::string fitSummary(const SkeletonResult& skeleton);
 
   bool shaders_loaded_ = false;
   ShaderProgram points_program_;
