@@ -176,14 +176,16 @@ void View3DPanel::drawContents(UiContext& ctx) {
 std::string View3DPanel::fitSummary(const SkeletonResult& skeleton) {
   const double yaw = skeleton.yaw;
   char facing[48];
-  if (std::abs(yaw) < 10)
+  if (skeleton.model == "manipulator")  // an arm from a free base: no facing
+    std::snprintf(facing, sizeof facing, "a free arm");
+  else if (std::abs(yaw) < 10)
     std::snprintf(facing, sizeof facing, "facing the camera");
   else if (std::abs(yaw) > 170)
     std::snprintf(facing, sizeof facing, "back to the camera");
   else
     std::snprintf(facing, sizeof facing, "turned %.0f deg to image %s", std::abs(yaw), yaw > 0 ? "left" : "right");
   char text[192];
-  std::snprintf(text, sizeof text, "%.*s: %s%s\nsize %.2f, energy %.4f (%d iterations)",
+  std::snprintf(text, sizeof text, "%.*s: %s%s\nsize %.2f, energy %.4f, %d iter.",
                 static_cast<int>(skeleton.model.size()), skeleton.model.data(), facing,
                 skeleton.yaw_window_centre != 0 ? ", window turned" : "", skeleton.size, skeleton.energy,
                 skeleton.iterations);
