@@ -754,6 +754,31 @@ TEST(SkeletonFitting, TurningOnTheSpotTheFitGoesOnPastSideOn) {
   }
 }
 
+// The full body turning on the spot (synthetic:turn, default person) went
+// back round at the first profile: side-on, the far hip lies behind the near
+// leg, and held to the surface there it turned the body toward the camera
+// (the shoulders were held only from the front already). The back view then
+// came out as a front view with the hands swapped, 55 cm off, and the clip
+// 11.1 cm. With the hips of a model with an upper body held only from the
+// front too: the hands within 10 cm on 81-92% of frames 128-240, 4.6 cm.
+TEST(SkeletonFitting, FullBodyTurningOnTheSpotFollowsTheTurn) {
+  ParamSet params;
+  params.fitting.skeleton = "full";
+  JointScorer scorer, window;  // the whole clip; frames 128-240
+  test::runPipeline("synthetic:turn", params, [&](const FrameResult& r) {
+    scorer.add(r.index, r.skeleton, *r.truth);
+    if (r.index >= 128 && r.index <= 240) window.add(r.index, r.skeleton, *r.truth);
+    return true;
+  });
+  for (const auto& j : window.summary().joints) {
+    if (j.name != "left_hand" && j.name != "right_hand") continue;
+    SCOPED_TRACE(j.name);
+    EXPECT_GT(j.visible, 60);
+    EXPECT_GT(j.within10(), 0.7);
+  }
+  EXPECT_LT(100 * scorer.summary().overall.meanError(), 7.0);
+}
+
 // At 1.80 m synthetic:turn's back view leaves the hand labels swapped, and
 // the fit, facing the camera again, stays turned round with each hand 55 cm
 // off to the clip's end: the hypothesis facing the camera with the labels

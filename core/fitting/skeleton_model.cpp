@@ -93,7 +93,8 @@ void addUpperBody(SkeletonModel& m) {
 }
 
 void addLowerBody(SkeletonModel& m) {
-  if (m.joints.empty())
+  const bool with_upper_body = !m.joints.empty();
+  if (!with_upper_body)
     m.joints.push_back({.name = "torso", .parent = -1, .dofs = rootDofs(), .energy = JointEnergy::BodyCloud, .radius = 0.10});
   const int torso = m.find("torso");
   JointDef pelvis{.name = "pelvis", .parent = torso, .display_parent = torso, .offset = Vec3(0, kTorsoToPelvis, 0)};
@@ -110,6 +111,13 @@ void addLowerBody(SkeletonModel& m) {
                 rot(DofKind::RotateX, 0, -120, 40)};
     hip.energy = JointEnergy::BodyCloud;
     hip.radius = 0.09;
+    // Side-on, the far hip lies behind the near leg, and held to the surface
+    // there it turned the full body back toward the camera at a turn's
+    // first profile (synthetic:turn, 24 draws: 10.7 -> 7.3 cm held only from
+    // the front). Alone, the lower body has nothing else to hold its yaw and
+    // depth by: with its hips held only from the front it went 7.7 -> 12.3 cm
+    // over the seven draws.
+    hip.may_be_hidden = with_upper_body;
     m.joints.push_back(hip);
     const int h = static_cast<int>(m.joints.size()) - 1;
     JointDef knee{.name = right ? "right_knee" : "left_knee", .parent = h, .display_parent = h, .offset = Vec3(0, kThigh, 0)};
