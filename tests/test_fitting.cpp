@@ -49,6 +49,27 @@ TEST(SkeletonModels, EachModelHasTheManualsJoints) {
   EXPECT_THROW(skeletonModel("octopus"), Error);
 }
 
+// Side-on, a far shoulder or hip lies behind the near one: held by its
+// surface only from the front. The lower body alone keeps its hips held both
+// ways, with nothing else to hold its yaw and depth (docs/fitting.md, Energy).
+TEST(SkeletonModels, OnlyAnUpperBodysHipsAreHeldOnlyFromTheFront) {
+  for (const char* model : {"upper", "lower", "full"}) {
+    SCOPED_TRACE(model);
+    const SkeletonModel& m = skeletonModel(model);
+    const bool upper = m.find("neck") >= 0;
+    for (const auto& j : m.joints) {
+      const std::string_view name = j.name;
+      if (name.ends_with("_shoulder")) {
+        EXPECT_TRUE(j.may_be_hidden) << name;
+      } else if (name.ends_with("_hip")) {
+        EXPECT_EQ(j.may_be_hidden, upper) << name;
+      } else if (name == "torso" || name == "pelvis" || name.ends_with("_knee")) {
+        EXPECT_FALSE(j.may_be_hidden) << name;
+      }
+    }
+  }
+}
+
 TEST(SkeletonModels, ClassifierDefaultsAreTheManuals) {
   const ClassifierParams c;
   EXPECT_EQ(c.head_max_xz_distance, 0.1);
@@ -731,12 +752,14 @@ std::vector<JointScore> handScores(const std::string& clip, const ParamSet& para
 // limit, and it came back round the way it went: the shoulders 20-33 cm off
 // (median), the elbows 9-10. Where the fit stands at its window's limit the
 // pose turned on into the back view is fitted too, and the window turns
-// round with it: 1.8-2.5 cm.
+// round with it: 1.8-2.5 cm. The reported yaw says so (the person turns
+// toward the image's right first: negative, 90 being the image's left).
 TEST(SkeletonFitting, TurningOnTheSpotTheFitGoesOnPastSideOn) {
   JointScorer scorer;
-  int back_view = 0, turned_window = 0, facing_away = 0;
+  int back_view = 0, turned_window = 0, facing_away = 0, toward_right = 0;
   test::runPipeline("synthetic:turn", {}, [&](const FrameResult& r) {
     if (r.index >= 160 && r.skeleton.fitted) scorer.add(r.index, r.skeleton, *r.truth);
+    if (r.index >= 125 && r.index <= 135) toward_right += r.skeleton.fitted && r.skeleton.yaw < -45;  // -48 to -68
     if (r.index >= 170 && r.index <= 205) {
       ++back_view;
       turned_window += std::abs(r.skeleton.yaw_window_centre) == 180;
@@ -746,6 +769,7 @@ TEST(SkeletonFitting, TurningOnTheSpotTheFitGoesOnPastSideOn) {
   });
   EXPECT_GT(turned_window, back_view * 9 / 10) << "of " << back_view << " frames";
   EXPECT_GT(facing_away, back_view * 9 / 10) << "of " << back_view << " frames";
+  EXPECT_EQ(toward_right, 11);
   for (const auto& j : scorer.summary().joints) {
     if (!j.name.ends_with("_shoulder") && !j.name.ends_with("_elbow")) continue;
     SCOPED_TRACE(j.name);
@@ -760,7 +784,8 @@ TEST(SkeletonFitting, TurningOnTheSpotTheFitGoesOnPastSideOn) {
 // (the shoulders were held only from the front already). The back view then
 // came out as a front view with the hands swapped, 55 cm off, and the clip
 // 11.1 cm. With the hips of a model with an upper body held only from the
-// front too: the hands within 10 cm on 81-92% of frames 128-240, 4.6 cm.
+// front too: the hands within 10 cm on 81-92% of their visible frames in
+// 128-240, the clip 4.6 cm.
 TEST(SkeletonFitting, FullBodyTurningOnTheSpotFollowsTheTurn) {
   ParamSet params;
   params.fitting.skeleton = "full";

@@ -670,8 +670,9 @@ void SkeletonFitter::report(const FitInput& in, const PosedJoints& posed, Skelet
     const Eigen::Vector2f px = in.camera.project(position);
     sj.pixel = {px.x(), px.y()};
     const JointTarget& t = targets[j];
-    // The raw distance, free_behind or not: a shoulder hidden 10 cm or more
-    // behind its surface is not seen there, so it is inferred.
+    // The raw distance, free_behind or not: a shoulder (or the full body's
+    // hip) hidden 10 cm or more behind its surface is not seen there, so it
+    // is inferred.
     const double d = t.active ? ((t.at_tip ? posed.tip[j] : posed.position[j]) - t.point).norm() : 1.0;
     switch (evidence_[j]) {
       case Evidence::Measured:

@@ -92,8 +92,8 @@ void addUpperBody(SkeletonModel& m) {
   }
 }
 
-void addLowerBody(SkeletonModel& m) {
-  const bool with_upper_body = !m.joints.empty();
+// Below an upper body (the full body), or alone with a torso of its own.
+void addLowerBody(SkeletonModel& m, bool with_upper_body) {
   if (!with_upper_body)
     m.joints.push_back({.name = "torso", .parent = -1, .dofs = rootDofs(), .energy = JointEnergy::BodyCloud, .radius = 0.10});
   const int torso = m.find("torso");
@@ -113,8 +113,8 @@ void addLowerBody(SkeletonModel& m) {
     hip.radius = 0.09;
     // Side-on, the far hip lies behind the near leg, and held to the surface
     // there it turned the full body back toward the camera at a turn's
-    // first profile (synthetic:turn, 24 draws: 10.7 -> 7.3 cm held only from
-    // the front). Alone, the lower body has nothing else to hold its yaw and
+    // first profile (synthetic:turn, the full body's 24 draws: 10.7 -> 7.3 cm
+    // held only from the front). Alone, the lower body has nothing else to hold its yaw and
     // depth by: with its hips held only from the front it went 7.7 -> 12.3 cm
     // over the seven draws.
     hip.may_be_hidden = with_upper_body;
@@ -142,14 +142,14 @@ SkeletonModel upperModel() {
 
 SkeletonModel lowerModel() {
   SkeletonModel m{.name = "lower"};
-  addLowerBody(m);
+  addLowerBody(m, false);
   return m;
 }
 
 SkeletonModel fullModel() {
   SkeletonModel m{.name = "full"};
   addUpperBody(m);
-  addLowerBody(m);
+  addLowerBody(m, true);
   return m;
 }
 

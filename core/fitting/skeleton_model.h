@@ -58,9 +58,10 @@ struct JointDef {
   Eigen::Vector3d tip{0, 0, 0};
   double radius = 0.05;     // depth of the joint below the body's visible surface (reference size)
   // The surface seen at the joint's pixel may be another part in front of
-  // it (side-on, the far shoulder is behind the near one): its surface
-  // target holds it only from the front (off the silhouette, the nearest
-  // cloud points still hold it both ways).
+  // it (side-on, the far shoulder is behind the near one; in the full body
+  // the far hip behind the near leg): its surface target holds it only from
+  // the front (off the silhouette, the nearest cloud points still hold it
+  // both ways).
   bool may_be_hidden = false;
   bool hidden = false;      // a pivot of the kinematics, not a joint of the model's output
 };

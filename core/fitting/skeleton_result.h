@@ -119,9 +119,9 @@ struct SkeletonResult {
   std::vector<double> pose;    // the fitted pose (SkeletonKinematics' order, size last); empty unfitted
   float size = 1;              // overall scale of the skeleton (1 = reference body)
   float yaw_window_centre = 0; // the root yaw's limits are shifted by it (degrees; 180: back to the camera)
-  // Where the body faces (the root's yaw, degrees, -180 to 180): 0 toward
-  // the camera, 90 toward the image's left, -90 its right, +-180 away. 0 for
-  // a model without a yaw (the manipulator).
+  // Where the torso faces (the root's yaw, degrees, -180 to 180; the pelvis
+  // turns +-45 on its own): 0 toward the camera, 90 toward the image's left,
+  // -90 its right, +-180 away. 0 for a model without a yaw (the manipulator).
   float yaw = 0;
   float energy = 0;            // the minimiser's final energy
   int iterations = 0;          // minimiser iterations spent this frame

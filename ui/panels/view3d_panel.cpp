@@ -175,19 +175,20 @@ void View3DPanel::drawContents(UiContext& ctx) {
 
 std::string View3DPanel::fitSummary(const SkeletonResult& skeleton) {
   const double yaw = skeleton.yaw;
+  // Short lines: the default layout's 3D view fits about 39 characters.
   char facing[48];
   if (skeleton.model == "manipulator")  // an arm from a free base: no facing
     std::snprintf(facing, sizeof facing, "a free arm");
   else if (std::abs(yaw) < 10)
-    std::snprintf(facing, sizeof facing, "facing the camera");
+    std::snprintf(facing, sizeof facing, "yaw %.0f deg, facing the camera", yaw);
   else if (std::abs(yaw) > 170)
-    std::snprintf(facing, sizeof facing, "back to the camera");
+    std::snprintf(facing, sizeof facing, "yaw %.0f deg, back to the camera", yaw);
   else
-    std::snprintf(facing, sizeof facing, "turned %.0f deg to image %s", std::abs(yaw), yaw > 0 ? "left" : "right");
+    std::snprintf(facing, sizeof facing, "yaw %.0f deg", yaw);
   char text[192];
-  std::snprintf(text, sizeof text, "%.*s: %s%s\nsize %.2f, energy %.4f, %d iter.",
+  std::snprintf(text, sizeof text, "%.*s: %s\n%ssize %.2f, energy %.4f, %d iter.",
                 static_cast<int>(skeleton.model.size()), skeleton.model.data(), facing,
-                skeleton.yaw_window_centre != 0 ? ", window turned" : "", skeleton.size, skeleton.energy,
+                skeleton.yaw_window_centre != 0 ? "yaw window turned round\n" : "", skeleton.size, skeleton.energy,
                 skeleton.iterations);
   return text;
 }
