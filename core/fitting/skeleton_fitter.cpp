@@ -483,16 +483,20 @@ void SkeletonFitter::setHeadingCentre(double centre) {
   state_.off_centre_frames = 0;
 }
 
-// A hypothesis (in hypothesis_pose_) is fitted from its start in the yaw
-// window around `heading_centre`, anchored there: the pull toward last
-// frame's pose would hold it back to the fit it competes with, up to half a
-// turn away (synthetic:turn at 1.80 m, frames 244-249: facing the camera, the
-// hypothesis scored 6-7 times the settled back view's energy after 3 rounds
-// pulled back toward it, and the hands stayed swapped to the clip's end).
-// Returns its data energy; the targets are then its own.
-double SkeletonFitter::fitHypothesis(const FitInput& in, double heading_centre, SkeletonResult& out) {
+// A hypothesis: `from` turned to the middle of the yaw window around
+// `heading_centre` (into hypothesis_pose_) and fitted there, anchored at that
+// start. The pull toward last frame's pose would hold it back to the fit it
+// competes with, up to half a turn away (synthetic:turn at 1.80 m, frames
+// 244-249: facing the camera, the hypothesis scored 6-7 times the settled
+// back view's energy after 3 rounds pulled back toward it, and the hands
+// stayed swapped to the clip's end). Returns its data energy; the targets
+// are then its own.
+double SkeletonFitter::fitHypothesis(const FitInput& in, const PoseVector& from, double heading_centre,
+                                     SkeletonResult& out) {
   PoseProblem& problem = *problem_;
   PoseVector& pose = hypothesis_pose_;
+  pose = from;  // assigning reuses the member's storage
+  pose[yaw_dof_] = heading_centre;
   problem.heading_centre = heading_centre;
   problem.clamp(pose);
   kept_previous_ = problem.previous;  // assigning reuses the members' storage
@@ -544,9 +548,7 @@ void SkeletonFitter::tryFacingTheCameraWithHandsSwapped(const FitInput& in, Pose
   saveFit(out);
   const double kept_energy = dataEnergy(in, pose);
   swapHandLabels(in);
-  hypothesis_pose_ = pose;  // assigning reuses the member's storage
-  hypothesis_pose_[yaw_dof_] = 0;
-  if (fitHypothesis(in, 0, out) < kClearlyLowerEnergy * kept_energy) {
+  if (fitHypothesis(in, pose, 0, out) < kClearlyLowerEnergy * kept_energy) {
     pose = hypothesis_pose_;  // the targets are this pose's (dataEnergy found them)
     swapHandVerdicts(out.verdicts);
     state_.crossing = {};  // the labels now go by their sides
@@ -581,9 +583,7 @@ void SkeletonFitter::turnOnPastSideOn(const FitInput& in, PoseVector& pose, Skel
 
   saveFit(out);
   const double kept_energy = dataEnergy(in, pose);
-  hypothesis_pose_ = pose;  // assigning reuses the member's storage
-  hypothesis_pose_[yaw_dof_] = other_centre;
-  if (fitHypothesis(in, other_centre, out) < kClearlyLowerEnergy * kept_energy) {
+  if (fitHypothesis(in, pose, other_centre, out) < kClearlyLowerEnergy * kept_energy) {
     pose = hypothesis_pose_;
     setHeadingCentre(other_centre);
     if (other_centre == 0) state_.turned_round = false;

@@ -165,7 +165,7 @@ class SkeletonFitter {
   void turnOnPastSideOn(const FitInput& in, PoseVector& pose, SkeletonResult& out);
   // Another hypothesis of the pose, in hypothesis_pose_: fitHypothesis fits
   // it; saveFit and restoreFit keep and put back the fit it competes with.
-  double fitHypothesis(const FitInput& in, double heading_centre, SkeletonResult& out);
+  double fitHypothesis(const FitInput& in, const PoseVector& from, double heading_centre, SkeletonResult& out);
   void saveFit(const SkeletonResult& out);
   void restoreFit(SkeletonResult& out);
   void setHeadingCentre(double centre);

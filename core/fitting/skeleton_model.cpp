@@ -113,10 +113,10 @@ void addLowerBody(SkeletonModel& m, bool with_upper_body) {
     hip.radius = 0.09;
     // Side-on, the far hip lies behind the near leg, and held to the surface
     // there it turned the full body back toward the camera at a turn's
-    // first profile (synthetic:turn, the full body's 24 draws: 10.7 -> 7.3 cm
-    // held only from the front). Alone, the lower body has nothing else to hold its yaw and
-    // depth by: with its hips held only from the front it went 7.7 -> 12.3 cm
-    // over the seven draws.
+    // first profile (synthetic:turn, the full body's 24 draws: 10.7 -> 7.3
+    // cm held only from the front). Alone, the lower body has nothing else
+    // to hold its yaw and depth by: with its hips held only from the front
+    // it went 7.7 -> 12.3 cm over the seven draws.
     hip.may_be_hidden = with_upper_body;
     m.joints.push_back(hip);
     const int h = static_cast<int>(m.joints.size()) - 1;
